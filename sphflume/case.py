@@ -1,0 +1,406 @@
+"""A case is a TOML file validated into a typed, frozen object.
+
+Every field is declared once below, with its unit, default and allowed range;
+the README's field table and every error message come from these declarations.
+Fields whose default is None are derived from the others (see `resolve`).
+"""
+
+import dataclasses
+import math
+import tomllib
+from dataclasses import dataclass, field
+from pathlib import Path
+
+G = 9.81
+
+
+class CaseError(ValueError):
+    """Bad input: names the field, its value, and what is allowed."""
+
+    def __init__(self, key, value, allowed):
+        self.key, self.value, self.allowed = key, value, allowed
+        super().__init__(f"{key} = {value!r}: {allowed}")
+
+
+def F(default, doc, unit="", lo=None, hi=None, choices=None, lo_open=False, kind=None):
+    """A case field: default, documentation, unit and allowed values."""
+    meta = dict(doc=doc, unit=unit, lo=lo, hi=hi, choices=choices, lo_open=lo_open, kind=kind)
+    if isinstance(default, list):
+        return field(default_factory=lambda: list(default), metadata=meta)
+    return field(default=default, metadata=meta)
+
+
+@dataclass(frozen=True)
+class CaseInfo:
+    name: str = F("case", "case name; also the default output folder results/<name>")
+    description: str = F("", "free text")
+
+
+@dataclass(frozen=True)
+class Flume:
+    type: str = F("channel", "'channel': inflow piston upstream, open outflow downstream; "
+                  "'tank': closed box, walls on three sides", choices=("channel", "tank"))
+    length: float | None = F(None, "length from the inflow threshold x_in = 0 to the outflow "
+                             "x_out (channel) or between the walls (tank); default: the "
+                             "estimated laminar development length plus measured_length",
+                             "m", lo=0.0, hi=100.0, lo_open=True, kind=float)
+    height: float = F(0.5, "height of the walls above the bed", "m", lo=0.0, hi=20.0, lo_open=True)
+    slope: float = F(0.0, "bed slope S0 = tan(theta); enters as g = 9.81 (sin theta, -cos theta)",
+                     "-", lo=-0.2, hi=0.2)
+    measured_length: float = F(1.2, "length of the measured section after the development zone "
+                               "(the paper's 1.2 m)", "m", lo=0.0, lo_open=True)
+    bed: list = F([], "optional bed polyline [[x, y], ...] in the flume frame (x increasing, "
+                  "flat at the inflow); empty: flat bed y = 0", "m", kind=list)
+
+
+@dataclass(frozen=True)
+class Fluid:
+    rho0: float = F(1000.0, "reference density", "kg/m^3", lo=1.0, hi=1e5)
+    nu: float = F(1e-6, "kinematic viscosity nu0", "m^2/s", lo=0.0, hi=10.0, lo_open=True)
+    gravity: float = F(G, "magnitude of gravity", "m/s^2", lo=0.0, hi=100.0, lo_open=True)
+
+
+@dataclass(frozen=True)
+class Flow:
+    depth: float = F(0.1, "inflow depth d (tank: water depth)", "m", lo=0.0, lo_open=True)
+    feed_velocity: float | None = F(None, "piston velocity U_feed (depth-averaged inflow); default: "
+                                    "the mean velocity of eq. (20), 2/3 U_max", "m/s", lo=0.0,
+                                    hi=50.0, kind=float)
+    start: str = F("plug", "initial state: 'plug' (the flume full at depth d moving at U_feed, the "
+                   "sane start, FLUME-NOTES) or 'rest' (still water, piston ramped over ramp_time)",
+                   choices=("plug", "rest"))
+    ramp_time: float = F(1.0, "piston ramp from rest to U_feed when start = 'rest'", "s", lo=0.0)
+
+
+@dataclass(frozen=True)
+class Numerics:
+    dx: float = F(0.005, "particle spacing; h = 1.2 dx", "m", lo=0.0, hi=1.0, lo_open=True)
+    dt: object = F("auto", "time step in seconds, or 'auto' (CFL, viscous and force limits)", "s",
+                   kind="dt")
+    cfl: float = F(0.25, "CFL number of the adaptive step, dt <= cfl h / |u|max", "-", lo=0.0,
+                   hi=1.0, lo_open=True)
+    dt_max: float = F(2e-3, "largest adaptive step", "s", lo=0.0, lo_open=True)
+    dt_min: float = F(1e-7, "an adaptive step below this is a failure", "s", lo=0.0, lo_open=True)
+    xsph: float = F(0.2, "XSPH coefficient (Monaghan 1992); 0 switches it off", "-", lo=0.0, hi=1.0)
+    shifting: float = F(0.1, "Fickian particle shifting coefficient A (with a Taylor velocity "
+                        "correction); 0 switches it off", "-", lo=0.0, hi=50.0)
+    shifting_model: str = F("lind", "'lind': D = A h^2 per step (Lind et al. 2012); 'skillen': "
+                            "D = A h |u| dt (Skillen et al. 2013)", choices=("lind", "skillen"))
+
+
+@dataclass(frozen=True)
+class Pressure:
+    solver: str = F("amg-cg", "PPE solver", choices=("amg-cg", "direct"))
+    tol: float = F(1e-6, "relative residual the PPE is solved to", "-", lo=1e-14, hi=1e-2)
+    maxiter: int = F(500, "largest number of CG iterations", "-", lo=1, hi=100000)
+    rebuild_every: int = F(50, "steps between AMG hierarchy rebuilds", "-", lo=1, hi=100000)
+    source: str = F("mixed", "PPE source: 'density' (the paper's eq. 12, rho* at r*), "
+                    "'divergence' (div u*/dt) or 'mixed' (div u*/dt + alpha density term, "
+                    "Asai et al. 2012)", choices=("density", "divergence", "mixed"))
+    alpha: float = F(0.05, "weight of the density term in the 'mixed' source", "-", lo=0.0, hi=1.0)
+    gradient: str = F("corrected", "pressure gradient: 'symmetric' (eq. 15) or 'corrected' "
+                      "(kernel-gradient-corrected difference form, no background-pressure error)",
+                      choices=("symmetric", "corrected"))
+    free_surface: str = F("divergence", "free-surface test: 'density' (rho < fs_density rho0, the "
+                          "paper with 0.99) or 'divergence' (div r < 1.5, Lee et al. 2008, or "
+                          "rho < fs_density rho0)", choices=("density", "divergence"))
+    hydrostatic: bool = F(True, "hydrostatic splitting: P = P_h + P', P_h = rho0 |g_y| (eta_ref - "
+                          "y) below the initial surface eta_ref; the predictor takes grad P_h "
+                          "exactly and the PPE solves only P' (the truncated kernel near the "
+                          "surface and the bed then cannot distort the hydrostatic part)")
+    surface_pressure: str = F("half-spacing", "pressure of free-surface particles: 'zero' (the "
+                              "paper) or 'half-spacing', the weight rho0 max(-g.n, 0) dx/2 of the "
+                              "half particle of fluid above the centre", choices=("zero", "half-spacing"))
+    fs_density: float = F(0.95, "density ratio of the free-surface test", "-", lo=0.5, hi=1.0)
+
+
+@dataclass(frozen=True)
+class Bed:
+    treatment: str = F("dummy", "bed model: fixed wall + two dummy layers (Koshizuka et al. 1998)",
+                       choices=("dummy",))
+    wall_velocity: str = F("extrapolated", "velocity the wall particles present to the viscous "
+                           "term: 'zero' (the paper) or 'extrapolated' (Adami et al. 2012: no-slip "
+                           "on the bed line)", choices=("zero", "extrapolated"))
+
+
+@dataclass(frozen=True)
+class Inflow:
+    melt_offset: float = F(0.2, "the wall column melts past x_in + melt_offset dx", "dx", lo=0.2,
+                           hi=0.3)
+    extra_rows: int = F(5, "rows of piston above the water (FLUME-NOTES: walls 5 dx taller)", "-",
+                        lo=0, hi=50)
+
+
+@dataclass(frozen=True)
+class Outflow:
+    buffer: float | None = F(None, "length past x_out after which particles are deleted; "
+                             "default 3 h", "m", lo=0.0, lo_open=True, kind=float)
+    velocity: str = F("extrapolated", "velocity of OUTFLOW particles: 'frozen' (the paper) or "
+                      "'extrapolated' (row-wise zero gradient from the fluid upstream, scaled to "
+                      "the inflow discharge)", choices=("frozen", "extrapolated"))
+
+
+@dataclass(frozen=True)
+class Run:
+    t_end: float = F(40.0, "simulated time", "s", lo=0.0, lo_open=True)
+    threads: int = F(0, "numba threads; 0 = all cores", "-", lo=0, hi=1024)
+
+
+@dataclass(frozen=True)
+class Output:
+    interval: float = F(1.0, "simulated time between snapshots (npz + VTU)", "s", lo=0.0,
+                        lo_open=True)
+    section: float | None = F(None, "x of the measured profile; default: middle of the measured "
+                              "section (channel) or of the tank", "m", kind=float)
+    average_window: float | None = F(None, "time window at the end of the run over which the "
+                                     "profile is averaged; default 20% of t_end, at most 5 s", "s",
+                                     lo=0.0, lo_open=True, kind=float)
+    average_every: float = F(0.05, "simulated time between profile samples", "s", lo=0.0,
+                             lo_open=True)
+    vtu: bool = F(True, "write the VTU series and .pvd")
+
+
+SECTIONS = {"case": CaseInfo, "flume": Flume, "fluid": Fluid, "flow": Flow, "numerics": Numerics,
+            "pressure": Pressure, "bed": Bed, "inflow": Inflow, "outflow": Outflow, "run": Run,
+            "output": Output}
+
+
+@dataclass(frozen=True)
+class Case:
+    case: CaseInfo
+    flume: Flume
+    fluid: Fluid
+    flow: Flow
+    numerics: Numerics
+    pressure: Pressure
+    bed: Bed
+    inflow: Inflow
+    outflow: Outflow
+    run: Run
+    output: Output
+
+    # derived quantities -------------------------------------------------
+    @property
+    def h(self):
+        return 1.2 * self.numerics.dx
+
+    @property
+    def theta(self):
+        return math.atan(self.flume.slope)
+
+    @property
+    def gvec(self):
+        g = self.fluid.gravity
+        return (g * math.sin(self.theta), -g * math.cos(self.theta))
+
+    @property
+    def u_max(self):
+        """U_max = g S0 d^2 / (2 nu0) of eq. (20)."""
+        return self.fluid.gravity * self.flume.slope * self.flow.depth ** 2 / (2 * self.fluid.nu)
+
+    def to_dict(self):
+        return {k: {f.name: getattr(getattr(self, k), f.name)
+                    for f in dataclasses.fields(SECTIONS[k])
+                    if getattr(getattr(self, k), f.name) is not None}
+                for k in SECTIONS}
+
+
+def development_length(depth, u_mean, nu):
+    """Laminar development length of a free-surface channel of depth d, taken as a
+    plane channel of height H = 2d (Durst et al. 2005, J. Fluids Eng. 127):
+    L/H = [0.631^1.6 + (0.0442 Re_H)^1.6]^(1/1.6), Re_H = U_mean H / nu."""
+    H = 2 * depth
+    re = u_mean * H / nu
+    return H * (0.631 ** 1.6 + (0.0442 * re) ** 1.6) ** (1 / 1.6)
+
+
+def _allowed(f):
+    md = f.metadata
+    if md["choices"]:
+        return "must be one of " + ", ".join(repr(c) for c in md["choices"])
+    parts = []
+    if md["lo"] is not None:
+        parts.append(("> " if md["lo_open"] else ">= ") + f"{md['lo']:g}")
+    if md["hi"] is not None:
+        parts.append(f"<= {md['hi']:g}")
+    unit = f" {md['unit']}" if md["unit"] and md["unit"] not in ("-", "dx") else ""
+    return "must be " + " and ".join(parts) + unit if parts else ""
+
+
+def _check(section, f, v):
+    key = f"{section}.{f.name}"
+    md = f.metadata
+    kind = md["kind"]
+    default = f.default if f.default is not dataclasses.MISSING else None
+    if kind == "dt":
+        if isinstance(v, str) and v == "auto":
+            return v
+        if isinstance(v, bool) or not isinstance(v, (int, float)) or not (0 < v <= 1.0):
+            raise CaseError(key, v, "must be 'auto' or a time step in seconds, > 0 and <= 1")
+        return float(v)
+    if kind == list or isinstance(default, list):
+        if not isinstance(v, list) or any(
+                not isinstance(p, list) or len(p) != 2 or
+                any(isinstance(c, bool) or not isinstance(c, (int, float)) for c in p) for p in v):
+            raise CaseError(key, v, "must be a list of [x, y] points in m")
+        return [[float(a), float(b)] for a, b in v]
+    want = kind or type(default)
+    if want is bool:
+        if not isinstance(v, bool):
+            raise CaseError(key, v, "must be true or false")
+        return v
+    if want is str:
+        if not isinstance(v, str):
+            raise CaseError(key, v, _allowed(f) or "must be a string")
+        if md["choices"] and v not in md["choices"]:
+            raise CaseError(key, v, _allowed(f))
+        return v
+    if want is int:
+        if isinstance(v, bool) or not isinstance(v, int):
+            raise CaseError(key, v, "must be an integer; " + _allowed(f))
+    elif isinstance(v, bool) or not isinstance(v, (int, float)):
+        raise CaseError(key, v, "must be a number; " + _allowed(f))
+    if isinstance(v, float) and not math.isfinite(v):
+        raise CaseError(key, v, "must be finite; " + _allowed(f))
+    lo, hi = md["lo"], md["hi"]
+    if lo is not None and (v < lo or (md["lo_open"] and v == lo)) or hi is not None and v > hi:
+        raise CaseError(key, v, _allowed(f))
+    return int(v) if want is int else float(v)
+
+
+def parse_value(text):
+    """A --set value: TOML syntax (1e-3, true, "x", [1, 2]) or a bare string."""
+    try:
+        return tomllib.loads(f"v = {text}")["v"]
+    except tomllib.TOMLDecodeError:
+        return text
+
+
+def apply_overrides(data, overrides):
+    """Apply 'section.key=value' strings onto a raw case dict."""
+    for item in overrides:
+        if "=" not in item:
+            raise CaseError("--set", item, "must be section.key=value, e.g. flow.depth=0.15")
+        key, text = item.split("=", 1)
+        key = key.strip()
+        if key.count(".") != 1:
+            raise CaseError("--set", item, "key must be section.key, e.g. numerics.dt")
+        sec, name = key.split(".")
+        data.setdefault(sec, {})
+        if not isinstance(data[sec], dict):
+            raise CaseError(sec, data[sec], "must be a table")
+        data[sec][name] = parse_value(text.strip())
+    return data
+
+
+def from_dict(data):
+    """Validate a raw dict into a Case (field by field, then cross-field rules)."""
+    if not isinstance(data, dict):
+        raise CaseError("case", data, "must be a TOML table")
+    for sec in data:
+        if sec not in SECTIONS:
+            raise CaseError(sec, "...", "unknown section; allowed: " + ", ".join(SECTIONS))
+    parts = {}
+    for sec, cls in SECTIONS.items():
+        raw = data.get(sec, {})
+        if not isinstance(raw, dict):
+            raise CaseError(sec, raw, "must be a table [" + sec + "]")
+        fields = {f.name: f for f in dataclasses.fields(cls)}
+        for name in raw:
+            if name not in fields:
+                raise CaseError(f"{sec}.{name}", raw[name],
+                                "unknown field; allowed: " + ", ".join(fields))
+        vals = {name: _check(sec, fields[name], v) for name, v in raw.items()}
+        parts[sec] = cls(**vals)
+    return resolve(Case(**parts))
+
+
+def resolve(c):
+    """Fill derived defaults and check cross-field rules."""
+    fl, flow, num = c.flume, c.flow, c.numerics
+    if flow.depth >= fl.height:
+        raise CaseError("flow.depth", flow.depth, f"must be below flume.height = {fl.height:g} m")
+    if flow.depth / num.dx < 4:
+        raise CaseError("numerics.dx", num.dx, f"must give at least 4 particles across "
+                        f"flow.depth = {flow.depth:g} m (dx <= {flow.depth / 4:g})")
+    u = flow.feed_velocity
+    length = fl.length
+    if fl.type == "channel":
+        if fl.slope <= 0 and u is None:
+            raise CaseError("flow.feed_velocity", None, "must be given when flume.slope <= 0 "
+                            "(eq. 20 needs a positive slope)")
+        if u is None:
+            u = 2.0 / 3.0 * c.u_max
+        if length is None:
+            length = development_length(flow.depth, max(u, 1e-12), c.fluid.nu) + fl.measured_length
+            length = math.ceil(length / num.dx) * num.dx
+        if length < 8 * c.h:
+            raise CaseError("flume.length", length, f"must be at least 8 h = {8 * c.h:g} m")
+    else:
+        u = 0.0 if u is None else u
+        if length is None:
+            raise CaseError("flume.length", None, "must be given for a tank")
+    section = c.output.section
+    if section is None:
+        section = (length - fl.measured_length / 2) if fl.type == "channel" else length / 2
+    if not 0 < section < length:
+        raise CaseError("output.section", section, f"must lie inside the flume, 0 < x < {length:g} m")
+    window = c.output.average_window
+    if window is None:
+        window = min(0.2 * c.run.t_end, 5.0)
+    if window > c.run.t_end:
+        raise CaseError("output.average_window", window,
+                        f"must not exceed run.t_end = {c.run.t_end:g} s")
+    buffer = c.outflow.buffer if c.outflow.buffer is not None else 3 * c.h
+    if buffer <= 2 * c.h:
+        raise CaseError("outflow.buffer", buffer, f"must be longer than 2 h = {2 * c.h:g} m")
+    if isinstance(num.dt, float) and num.dt < num.dt_min:
+        raise CaseError("numerics.dt", num.dt, f"must be >= numerics.dt_min = {num.dt_min:g} s")
+    if fl.bed:
+        xs = [p[0] for p in fl.bed]
+        if any(b <= a for a, b in zip(xs, xs[1:])):
+            raise CaseError("flume.bed", fl.bed, "x must increase along the polyline")
+    return dataclasses.replace(
+        c,
+        flume=dataclasses.replace(fl, length=float(length)),
+        flow=dataclasses.replace(flow, feed_velocity=float(u)),
+        output=dataclasses.replace(c.output, section=float(section), average_window=float(window)),
+        outflow=dataclasses.replace(c.outflow, buffer=float(buffer)),
+    )
+
+
+def load(path, overrides=()):
+    """Read, override and validate a case file."""
+    p = Path(path)
+    if not p.is_file():
+        raise CaseError("case file", str(path), "no such file")
+    try:
+        data = tomllib.loads(p.read_text())
+    except (tomllib.TOMLDecodeError, UnicodeDecodeError) as e:
+        raise CaseError("case file", str(path), f"is not valid TOML ({e})") from None
+    data = apply_overrides(data, overrides)
+    data.setdefault("case", {}).setdefault("name", p.stem)
+    return from_dict(data)
+
+
+def warnings_for(c):
+    """Non-fatal remarks about a valid case (printed by the runner)."""
+    out = []
+    if c.flume.type == "channel" and c.fluid.nu > 0 and c.flow.feed_velocity > 0:
+        ldev = development_length(c.flow.depth, c.flow.feed_velocity, c.fluid.nu)
+        if c.output.section < ldev:
+            out.append(f"output.section = {c.output.section:g} m lies inside the estimated "
+                       f"development zone ({ldev:.2f} m, Durst et al. 2005): the profile "
+                       "will not be developed")
+    return out
+
+
+def field_table():
+    """Markdown table of every field (for the README)."""
+    rows = ["| key | default | unit | allowed | meaning |", "|---|---|---|---|---|"]
+    for sec, cls in SECTIONS.items():
+        for f in dataclasses.fields(cls):
+            d = f.default if f.default is not dataclasses.MISSING else f.default_factory()
+            rows.append(f"| `{sec}.{f.name}` | {'derived' if d is None else repr(d)} | "
+                        f"{f.metadata['unit']} | {_allowed(f)} | {f.metadata['doc']} |")
+    return "\n".join(rows)

@@ -1,0 +1,135 @@
+"""Initial particle sets: the bed (and tank walls) as WALL + two DUMMY layers, the
+inflow piston, and the fluid lattice.
+
+The solid boundary is a polyline with the fluid on its left. Boundary particles
+are the lattice points (x, y) = ((i + 1/2) dx, (j + 1/2) dx) on the solid side
+within 3 dx of it; layer k = floor(distance / dx) is WALL for k = 0 and DUMMY for
+k = 1, 2. So the boundary line is the face of the wall particles' volumes and the
+fluid volume fills exactly the region above it (a flat bed y = 0 has its WALL row
+at y = -dx/2).
+"""
+
+import numpy as np
+from scipy.spatial import cKDTree
+
+from .particles import DUMMY, FLUID, INFLOW_DUMMY, INFLOW_WALL, OUTFLOW, WALL, Particles
+
+
+def bed_polyline(case):
+    """Bed polyline over the whole computational domain (flat y = 0 by default)."""
+    pts = case.flume.bed
+    if not pts:
+        return np.array([[-1e3, 0.0], [1e3, 0.0]])
+    pts = np.asarray(pts, float)
+    # extend flat beyond the given points
+    return np.vstack([[pts[0, 0] - 1e3, pts[0, 1]], pts, [pts[-1, 0] + 1e3, pts[-1, 1]]])
+
+
+def bed_height(poly, x):
+    return np.interp(x, poly[:, 0], poly[:, 1])
+
+
+def distance_to_polyline(pts, poly):
+    """Unsigned distance of each point to a polyline (vectorised over segments)."""
+    best = np.full(pts.shape[0], np.inf)
+    for a, b in zip(poly[:-1], poly[1:]):
+        ab = b - a
+        t = np.clip(((pts - a) @ ab) / (ab @ ab), 0.0, 1.0)
+        d = np.hypot(*(pts - (a + t[:, None] * ab)).T)
+        np.minimum(best, d, out=best)
+    return best
+
+
+def _lattice(x0, x1, y0, y1, dx):
+    xs = (np.floor(x0 / dx) + 0.5 + np.arange(int(np.ceil((x1 - x0) / dx)) + 2)) * dx
+    ys = (np.floor(y0 / dx) + 0.5 + np.arange(int(np.ceil((y1 - y0) / dx)) + 2)) * dx
+    xs = xs[(xs >= x0) & (xs <= x1)]
+    ys = ys[(ys >= y0) & (ys <= y1)]
+    X, Y = np.meshgrid(xs, ys, indexing="ij")
+    return np.column_stack([X.ravel(), Y.ravel()])
+
+
+def build(case):
+    """The initial Particles of a case, and a dict of geometric facts."""
+    dx, h = case.numerics.dx, case.h
+    L, H, d = case.flume.length, case.flume.height, case.flow.depth
+    tank = case.flume.type == "tank"
+    poly = bed_polyline(case)
+    n_rows = int(round(d / dx))
+    depth = n_rows * dx  # the lattice depth
+    buffer = case.outflow.buffer
+    if tank:
+        x_lo, x_hi = -3 * dx, L + 3 * dx
+        yb0, yb1 = bed_height(poly, 0.0), bed_height(poly, L)
+        inner = poly[(poly[:, 0] > 0) & (poly[:, 0] < L)]
+        boundary = np.vstack([[0.0, yb0 + H], [0.0, yb0], inner, [L, yb1], [L, yb1 + H]])
+    else:
+        x_lo = -2.8 * dx - 2 * h - dx
+        x_hi = L + buffer + 2 * h + dx
+        boundary = poly
+    ymin = min(poly[:, 1].min(), bed_height(poly, x_lo), bed_height(poly, x_hi)) - 3 * dx
+    cand = _lattice(x_lo, x_hi, ymin, bed_height(poly, 0.0) + H, dx)
+    yb = bed_height(poly, cand[:, 0])
+    solid = cand[:, 1] < yb
+    if tank:
+        solid |= (cand[:, 0] < 0) | (cand[:, 0] > L)
+    dist = distance_to_polyline(cand, boundary)
+    bnd = solid & (dist < 3 * dx)
+    bpos = cand[bnd]
+    layer = np.minimum(np.floor(dist[bnd] / dx), 2).astype(int)
+    bkind = np.where(layer == 0, WALL, DUMMY).astype(np.int8)
+    walls = np.flatnonzero(bkind == WALL)
+    _, near = cKDTree(bpos[walls]).query(bpos)
+    bpartner = np.where(bkind == DUMMY, walls[near], -1)
+
+    # fluid: lattice points at least 0.45 dx inside the fluid region, below the surface
+    fl = cand[~solid & (dist > 0.45 * dx) & (cand[:, 1] < depth + 1e-9 + bed_height(poly, 0.0))]
+    if not tank:
+        fl = fl[(fl[:, 0] > 0) & (fl[:, 0] < L + buffer)]
+
+    pos = [bpos]
+    kind = [bkind]
+    partner = [bpartner]
+    nb = bpos.shape[0]
+    piston = None
+    if not tank:
+        # piston: wall column at x = -dx/2 (melts past x_in + offset dx) and two dummy columns
+        y0 = bed_height(poly, 0.0)
+        rows = y0 + (np.arange(n_rows + case.inflow.extra_rows) + 0.5) * dx
+        cols = [-0.5 * dx, -1.5 * dx, -2.5 * dx]
+        ppos = np.array([[x, y] for x in cols for y in rows])
+        pkind = np.array([INFLOW_WALL if i == 0 else INFLOW_DUMMY for i in range(3)
+                          for _ in rows], np.int8)
+        front = nb + np.arange(rows.size)
+        ppartner = np.concatenate([np.full(rows.size, -1), front, front])
+        pos.append(ppos)
+        kind.append(pkind)
+        partner.append(ppartner)
+        piston = dict(start=nb, stop=nb + ppos.shape[0], front=front,
+                      fluid_rows=np.arange(n_rows))
+        nb += ppos.shape[0]
+    pos = np.vstack(pos)
+    kind = np.concatenate(kind)
+    partner = np.concatenate(partner)
+    n = pos.shape[0]
+    parts = Particles(pos=pos, vel=np.zeros((n, 2)), p=np.zeros(n),
+                      rho=np.full(n, case.fluid.rho0), kind=kind, pid=np.arange(n),
+                      partner=partner.astype(np.int64), n_boundary=nb, next_id=n)
+    u0 = case.flow.feed_velocity if (not tank and case.flow.start == "plug") else 0.0
+    fk = np.where(fl[:, 0] > L, OUTFLOW, FLUID) if not tank else np.full(fl.shape[0], FLUID)
+    for k in (FLUID, OUTFLOW):
+        sel = fl[fk == k]
+        if sel.size:
+            v = np.zeros_like(sel)
+            v[:, 0] = u0
+            parts.append(sel, v, k, rho0=case.fluid.rho0)
+    if piston is not None:
+        parts.vel[piston["start"]:piston["stop"], 0] = u0
+    # hydrostatic initial pressure (warm start of the first PPE)
+    g = np.hypot(*case.gvec)
+    surf = bed_height(poly, 0.0) + depth
+    wet = (parts.kind == FLUID) | (parts.kind == OUTFLOW) | (parts.kind == WALL)
+    parts.p[:] = np.where(wet, np.maximum(case.fluid.rho0 * g * (surf - parts.pos[:, 1]), 0.0), 0.0)
+    info = dict(depth=depth, n_rows=n_rows, x_out=None if tank else L, poly=poly, piston=piston,
+                x_min=x_lo, x_max=x_hi, surface=surf)
+    return parts, info

@@ -1,0 +1,148 @@
+"""Cell-linked-list neighbour search (O(N)), returned as a CSR pair list.
+
+Pairs exclude the particle itself. For every pair (a, b) we keep b, the
+separation r_ab = r_a - r_b, its length, W_ab and F_ab = (dW/dr)/r so that
+grad_a W_ab = r_ab * F_ab. Operators then never recompute the kernel.
+"""
+
+from dataclasses import dataclass
+
+import numpy as np
+from numba import njit, prange
+
+from .kernel import SUPPORT, dw, w
+
+
+@dataclass
+class Neighbours:
+    """CSR neighbour list: pairs of particle a are indptr[a]:indptr[a+1]."""
+
+    indptr: np.ndarray  # (N+1,) int64
+    j: np.ndarray  # (M,) int32, neighbour index
+    rx: np.ndarray  # (M,) x_a - x_b
+    ry: np.ndarray  # (M,) y_a - y_b
+    r: np.ndarray  # (M,) |r_ab|
+    wij: np.ndarray  # (M,) W_ab
+    fij: np.ndarray  # (M,) (dW/dr)/r, grad_a W_ab = r_ab * fij
+
+    @property
+    def n_pairs(self):
+        return self.j.shape[0]
+
+
+@njit(cache=True)
+def _cells(x, y, cell, xmin, ymin, nx, ny):
+    n = x.shape[0]
+    cid = np.empty(n, np.int64)
+    for i in range(n):
+        cx = min(max(int((x[i] - xmin) / cell), 0), nx - 1)
+        cy = min(max(int((y[i] - ymin) / cell), 0), ny - 1)
+        cid[i] = cx + nx * cy
+    order = np.argsort(cid, kind="mergesort")
+    start = np.full(nx * ny + 1, 0, np.int64)
+    for i in range(n):
+        start[cid[i] + 1] += 1
+    for c in range(nx * ny):
+        start[c + 1] += start[c]
+    return cid, order, start
+
+
+@njit(cache=True, parallel=True)
+def _count(x, y, cid, order, start, nx, ny, r2max):
+    n = x.shape[0]
+    cnt = np.zeros(n, np.int64)
+    for a in prange(n):
+        cx = cid[a] % nx
+        cy = cid[a] // nx
+        k = 0
+        for oy in range(max(cy - 1, 0), min(cy + 2, ny)):
+            for ox in range(max(cx - 1, 0), min(cx + 2, nx)):
+                c = ox + nx * oy
+                for s in range(start[c], start[c + 1]):
+                    b = order[s]
+                    if b == a:
+                        continue
+                    dx = x[a] - x[b]
+                    dy = y[a] - y[b]
+                    if dx * dx + dy * dy < r2max:
+                        k += 1
+        cnt[a] = k
+    return cnt
+
+
+@njit(cache=True, parallel=True)
+def _fill(x, y, cid, order, start, nx, ny, r2max, h, indptr, jj, rx, ry, rr, wij, fij):
+    n = x.shape[0]
+    for a in prange(n):
+        cx = cid[a] % nx
+        cy = cid[a] // nx
+        k = indptr[a]
+        for oy in range(max(cy - 1, 0), min(cy + 2, ny)):
+            for ox in range(max(cx - 1, 0), min(cx + 2, nx)):
+                c = ox + nx * oy
+                for s in range(start[c], start[c + 1]):
+                    b = order[s]
+                    if b == a:
+                        continue
+                    dx = x[a] - x[b]
+                    dy = y[a] - y[b]
+                    d2 = dx * dx + dy * dy
+                    if d2 < r2max:
+                        r = np.sqrt(d2)
+                        jj[k] = b
+                        rx[k] = dx
+                        ry[k] = dy
+                        rr[k] = r
+                        wij[k] = w(r, h)
+                        fij[k] = dw(r, h) / r if r > 0.0 else 0.0
+                        k += 1
+
+
+def find_neighbours(pos, h):
+    """All pairs closer than 2h, by a cell list of cell size 2h."""
+    x = np.ascontiguousarray(pos[:, 0])
+    y = np.ascontiguousarray(pos[:, 1])
+    cell = SUPPORT * h
+    xmin, ymin = x.min() - 1e-9, y.min() - 1e-9
+    nx = max(int((x.max() - xmin) / cell) + 1, 1)
+    ny = max(int((y.max() - ymin) / cell) + 1, 1)
+    cid, order, start = _cells(x, y, cell, xmin, ymin, nx, ny)
+    r2max = cell * cell
+    cnt = _count(x, y, cid, order, start, nx, ny, r2max)
+    indptr = np.zeros(x.shape[0] + 1, np.int64)
+    np.cumsum(cnt, out=indptr[1:])
+    m = int(indptr[-1])
+    jj = np.empty(m, np.int32)
+    rx = np.empty(m)
+    ry = np.empty(m)
+    rr = np.empty(m)
+    wij = np.empty(m)
+    fij = np.empty(m)
+    _fill(x, y, cid, order, start, nx, ny, r2max, h, indptr, jj, rx, ry, rr, wij, fij)
+    return Neighbours(indptr, jj, rx, ry, rr, wij, fij)
+
+
+@njit(cache=True, parallel=True)
+def _refresh(x, y, h, indptr, jj, rx, ry, rr, wij, fij):
+    n = x.shape[0]
+    for a in prange(n):
+        for k in range(indptr[a], indptr[a + 1]):
+            b = jj[k]
+            dx = x[a] - x[b]
+            dy = y[a] - y[b]
+            r = np.sqrt(dx * dx + dy * dy)
+            rx[k] = dx
+            ry[k] = dy
+            rr[k] = r
+            wij[k] = w(r, h)
+            fij[k] = dw(r, h) / r if r > 0.0 else 0.0
+
+
+def at_positions(nb, pos, h):
+    """The same pairs with distances and kernel values recomputed at new positions
+    (pairs that moved apart beyond 2h get W = 0; used for rho* at r*)."""
+    out = Neighbours(nb.indptr, nb.j, np.empty_like(nb.rx), np.empty_like(nb.ry),
+                     np.empty_like(nb.r), np.empty_like(nb.wij), np.empty_like(nb.fij))
+    _refresh(np.ascontiguousarray(pos[:, 0]), np.ascontiguousarray(pos[:, 1]), h,
+             out.indptr, out.j, out.rx, out.ry, out.r, out.wij, out.fij)
+    return out

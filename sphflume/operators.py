@@ -1,0 +1,304 @@
+"""SPH operators on a CSR neighbour list (numba).
+
+Conventions: r_ab = r_a - r_b, grad_a W_ab = r_ab * F_ab with F_ab = (dW/dr)/r <= 0,
+V_b = m / rho_b. Every loop runs over particles in parallel, pairs inside.
+"""
+
+import numpy as np
+from numba import njit, prange
+
+from .kernel import w
+from .particles import DUMMY, FLUID, INFLOW_DUMMY, INFLOW_WALL, OUTFLOW, WALL
+
+ETA2 = 0.01  # eta^2 / h^2 in eqs. (18)-(19): keeps r -> 0 finite
+
+
+@njit(cache=True, parallel=True)
+def geometry(indptr, jj, rx, ry, fij, vol):
+    """Position divergence div r (= 2 inside a 2D fluid, Lee et al. 2008), the
+    first-order kernel-gradient correction L = M^-1 with
+    M = sum_b V_b grad W_ab (x) (r_b - r_a) (Bonet & Lok 1999), as (N, 4) row-major
+    2x2 matrices, and the unit outward normal -grad C / |grad C| (0 if grad C = 0).
+    The volumes must be those the corrected operators use, or L M != I."""
+    n = indptr.shape[0] - 1
+    divr = np.empty(n)
+    L = np.empty((n, 4))
+    nrm = np.zeros((n, 2))
+    for a in prange(n):
+        dr = 0.0
+        m00 = 0.0
+        m01 = 0.0
+        m11 = 0.0
+        cx = 0.0
+        cy = 0.0
+        for k in range(indptr[a], indptr[a + 1]):
+            v = vol[jj[k]] * fij[k]
+            cx += v * rx[k]
+            cy += v * ry[k]
+            m00 -= v * rx[k] * rx[k]
+            m01 -= v * rx[k] * ry[k]
+            m11 -= v * ry[k] * ry[k]
+        divr[a] = m00 + m11
+        gc = np.sqrt(cx * cx + cy * cy)
+        if gc > 1e-12:
+            nrm[a, 0] = -cx / gc
+            nrm[a, 1] = -cy / gc
+        det = m00 * m11 - m01 * m01
+        # a nearly empty kernel gives a singular M: fall back to no correction
+        if det > 0.05 and m00 > 0.1 and m11 > 0.1:
+            L[a, 0] = m11 / det
+            L[a, 1] = -m01 / det
+            L[a, 2] = -m01 / det
+            L[a, 3] = m00 / det
+        else:
+            L[a, 0] = 1.0
+            L[a, 1] = 0.0
+            L[a, 2] = 0.0
+            L[a, 3] = 1.0
+    return divr, L, nrm
+
+
+@njit(cache=True, parallel=True)
+def summation_density(indptr, wij, m, h):
+    """Summation density eq. (14), rho_a = sum_b m_b W_ab (self included)."""
+    n = indptr.shape[0] - 1
+    rho = np.empty(n)
+    w0 = w(0.0, h)
+    for a in prange(n):
+        s = w0
+        for k in range(indptr[a], indptr[a + 1]):
+            s += wij[k]
+        rho[a] = m * s
+    return rho
+
+
+@njit(cache=True, parallel=True)
+def shepard_fluid_velocity(indptr, jj, wij, kind, vel, wall_vel, mode, n_boundary):
+    """Velocity the bed/wall particles present to the viscous term (eq. 19).
+
+    mode 0: their own velocity (the paper: zero, no-slip by stagnant particles).
+    mode 1: Adami et al. (2012) extrapolation 2 u_wall - u~, u~ the Shepard
+            average of the surrounding fluid, so that no-slip holds on the wall face.
+    Only particles [0, n_boundary) of kind WALL / DUMMY are changed.
+    """
+    out = vel.copy()
+    if mode == 0:
+        return out
+    for a in prange(n_boundary):
+        if kind[a] != WALL and kind[a] != DUMMY:
+            continue
+        sx = 0.0
+        sy = 0.0
+        sw = 0.0
+        for k in range(indptr[a], indptr[a + 1]):
+            b = jj[k]
+            if kind[b] == FLUID or kind[b] == OUTFLOW:
+                sx += vel[b, 0] * wij[k]
+                sy += vel[b, 1] * wij[k]
+                sw += wij[k]
+        if sw > 0.0:
+            out[a, 0] = 2.0 * wall_vel[a, 0] - sx / sw
+            out[a, 1] = 2.0 * wall_vel[a, 1] - sy / sw
+    return out
+
+
+@njit(cache=True, parallel=True)
+def predictor_acceleration(indptr, jj, rx, ry, r, fij, m, rho, vel_b, kind, nu, h, gx, gy):
+    """g + nu0 lap(u), the laminar viscous term eq. (19) (Morris et al. 1997),
+    for FLUID particles; zero for all others. vel_b holds the velocities that
+    boundary particles present (see shepard_fluid_velocity)."""
+    n = indptr.shape[0] - 1
+    acc = np.zeros((n, 2))
+    eta2 = ETA2 * h * h
+    for a in prange(n):
+        if kind[a] != FLUID:
+            continue
+        ax = 0.0
+        ay = 0.0
+        for k in range(indptr[a], indptr[a + 1]):
+            b = jj[k]
+            c = 4.0 * m * nu * (r[k] * r[k] * fij[k]) / ((rho[a] + rho[b]) * (r[k] * r[k] + eta2))
+            ax += c * (vel_b[a, 0] - vel_b[b, 0])
+            ay += c * (vel_b[a, 1] - vel_b[b, 1])
+        acc[a, 0] = gx + ax
+        acc[a, 1] = gy + ay
+    return acc
+
+
+@njit(cache=True, parallel=True)
+def divergence(indptr, jj, rx, ry, fij, vol, L, vel):
+    """Velocity divergence, the corrected difference form
+    tr(L_a sum_b V_b (u_b - u_a) (x) grad_a W_ab): exact for linear fields, unlike
+    eq. (16) whose zeroth-order error grows with |u|."""
+    n = indptr.shape[0] - 1
+    out = np.empty(n)
+    for a in prange(n):
+        s00 = 0.0
+        s01 = 0.0
+        s10 = 0.0
+        s11 = 0.0
+        for k in range(indptr[a], indptr[a + 1]):
+            b = jj[k]
+            du = vol[b] * (vel[b, 0] - vel[a, 0]) * fij[k]
+            dv = vol[b] * (vel[b, 1] - vel[a, 1]) * fij[k]
+            s00 += du * rx[k]
+            s01 += du * ry[k]
+            s10 += dv * rx[k]
+            s11 += dv * ry[k]
+        # du/dx = L0 s00 + L1 s01, dv/dy = L2 s10 + L3 s11
+        out[a] = L[a, 0] * s00 + L[a, 1] * s01 + L[a, 2] * s10 + L[a, 3] * s11
+    return out
+
+
+@njit(cache=True, parallel=True)
+def divergence_symmetric(indptr, jj, rx, ry, fij, m, rho, vel):
+    """Velocity divergence eq. (16), rho_a sum_b m_b (u_a/rho_a^2 + u_b/rho_b^2) . grad W."""
+    n = indptr.shape[0] - 1
+    out = np.empty(n)
+    for a in prange(n):
+        s = 0.0
+        ia = 1.0 / (rho[a] * rho[a])
+        for k in range(indptr[a], indptr[a + 1]):
+            b = jj[k]
+            ib = 1.0 / (rho[b] * rho[b])
+            s += m * fij[k] * ((vel[a, 0] * ia + vel[b, 0] * ib) * rx[k]
+                               + (vel[a, 1] * ia + vel[b, 1] * ib) * ry[k])
+        out[a] = rho[a] * s
+    return out
+
+
+@njit(cache=True, parallel=True)
+def gradient_corrected(indptr, jj, rx, ry, fij, vol, L, f):
+    """Kernel-gradient-corrected difference gradient, L_a sum_b V_b (f_b - f_a) grad W:
+    exact for linear fields and free of the background-pressure error of eq. (15)."""
+    n = indptr.shape[0] - 1
+    out = np.empty((n, 2))
+    for a in prange(n):
+        gx = 0.0
+        gy = 0.0
+        for k in range(indptr[a], indptr[a + 1]):
+            b = jj[k]
+            c = vol[b] * (f[b] - f[a]) * fij[k]
+            gx += c * rx[k]
+            gy += c * ry[k]
+        out[a, 0] = L[a, 0] * gx + L[a, 1] * gy
+        out[a, 1] = L[a, 2] * gx + L[a, 3] * gy
+    return out
+
+
+@njit(cache=True, parallel=True)
+def gradient_symmetric(indptr, jj, rx, ry, fij, m, rho, f):
+    """Momentum-conserving pressure gradient eq. (15):
+    (grad P / rho)_a = sum_b m_b (P_a/rho_a^2 + P_b/rho_b^2) grad_a W_ab."""
+    n = indptr.shape[0] - 1
+    out = np.empty((n, 2))
+    for a in prange(n):
+        gx = 0.0
+        gy = 0.0
+        fa = f[a] / (rho[a] * rho[a])
+        for k in range(indptr[a], indptr[a + 1]):
+            b = jj[k]
+            c = m * (fa + f[b] / (rho[b] * rho[b])) * fij[k]
+            gx += c * rx[k]
+            gy += c * ry[k]
+        out[a, 0] = gx
+        out[a, 1] = gy
+    return out
+
+
+@njit(cache=True, parallel=True)
+def velocity_gradient(indptr, jj, rx, ry, fij, vol, L, vel):
+    """Corrected velocity gradient G[a] = (du/dx, du/dy, dv/dx, dv/dy)."""
+    n = indptr.shape[0] - 1
+    out = np.empty((n, 4))
+    for a in prange(n):
+        s = np.zeros(4)
+        for k in range(indptr[a], indptr[a + 1]):
+            b = jj[k]
+            cu = vol[b] * (vel[b, 0] - vel[a, 0]) * fij[k]
+            cv = vol[b] * (vel[b, 1] - vel[a, 1]) * fij[k]
+            s[0] += cu * rx[k]
+            s[1] += cu * ry[k]
+            s[2] += cv * rx[k]
+            s[3] += cv * ry[k]
+        out[a, 0] = L[a, 0] * s[0] + L[a, 1] * s[1]
+        out[a, 1] = L[a, 2] * s[0] + L[a, 3] * s[1]
+        out[a, 2] = L[a, 0] * s[2] + L[a, 1] * s[3]
+        out[a, 3] = L[a, 2] * s[2] + L[a, 3] * s[3]
+    return out
+
+
+@njit(cache=True, parallel=True)
+def xsph_and_shift(indptr, jj, rx, ry, wij, fij, m, rho, vol, vel, kind, surface,
+                   eps, shift_a, shift_lind, h, dx, dt, w_dx):
+    """Per FLUID particle: the XSPH velocity correction (Monaghan 1992),
+    eps sum_b m_b/rho_ab (u_b - u_a) W_ab, and the Fickian shifting displacement
+    dr = -D grad C with D = A h |u| dt (Skillen et al. 2013) or, if shift_lind,
+    D = A h^2 (Lind et al. 2012), with the tensile term of Lind et al. (2012);
+    free-surface particles shift only along the surface.
+    The shift is capped at 0.2 dx."""
+    n = indptr.shape[0] - 1
+    dv = np.zeros((n, 2))
+    ds = np.zeros((n, 2))
+    for a in prange(n):
+        if kind[a] != FLUID:
+            continue
+        xs = 0.0
+        ys = 0.0
+        cx = 0.0
+        cy = 0.0
+        for k in range(indptr[a], indptr[a + 1]):
+            b = jj[k]
+            c = m / (0.5 * (rho[a] + rho[b])) * wij[k]
+            xs += c * (vel[b, 0] - vel[a, 0])
+            ys += c * (vel[b, 1] - vel[a, 1])
+            q = wij[k] / w_dx
+            t = vol[b] * fij[k] * (1.0 + 0.2 * q * q * q * q)
+            cx += t * rx[k]
+            cy += t * ry[k]
+        dv[a, 0] = eps * xs
+        dv[a, 1] = eps * ys
+        if shift_a > 0.0:
+            if shift_lind:
+                d = shift_a * h * h
+            else:
+                d = shift_a * h * np.sqrt(vel[a, 0] ** 2 + vel[a, 1] ** 2) * dt
+            sx = -d * cx
+            sy = -d * cy
+            if surface[a]:
+                g = np.sqrt(cx * cx + cy * cy)
+                if g > 0.0:
+                    nx = -cx / g
+                    ny = -cy / g
+                    dn = sx * nx + sy * ny
+                    sx -= dn * nx
+                    sy -= dn * ny
+            s = np.sqrt(sx * sx + sy * sy)
+            cap = 0.2 * dx
+            if s > cap:
+                sx *= cap / s
+                sy *= cap / s
+            ds[a, 0] = sx
+            ds[a, 1] = sy
+    return dv, ds
+
+
+@njit(cache=True, parallel=True)
+def boundary_pressure(p, kind, partner, pos, rho0, gx, gy):
+    """DUMMY / INFLOW_DUMMY pressure from the wall particle it belongs to, with the
+    hydrostatic increment rho0 g . (r_d - r_w) so that dP/dn = rho0 g . n holds
+    (the paper's homogeneous Neumann condition when g . n = 0, e.g. the piston)."""
+    out = p.copy()
+    for a in prange(p.shape[0]):
+        if kind[a] == DUMMY or kind[a] == INFLOW_DUMMY:
+            b = partner[a]
+            if out[b] > 0.0 or p[b] > 0.0:
+                out[a] = p[b] + rho0 * (gx * (pos[a, 0] - pos[b, 0]) + gy * (pos[a, 1] - pos[b, 1]))
+            else:
+                out[a] = 0.0
+    return out
+
+
+def is_solved(kind):
+    """Kinds whose pressure the PPE solves (when not free surface)."""
+    return (kind == FLUID) | (kind == WALL) | (kind == INFLOW_WALL)

@@ -1,0 +1,170 @@
+"""The pressure Poisson equation eq. (12) with the Laplacian eq. (18).
+
+The matrix has one row per particle, so its size changes only when particles are
+created or deleted and an AMG hierarchy can be reused between steps:
+- UNKNOWN rows: -lap(P)_a = -src_a, coefficients from eq. (18);
+- DIRICHLET rows (free surface, outflow): identity, value moved to the neighbours'
+  right-hand side (their columns are removed, so the matrix stays symmetric);
+- EXCLUDED rows (dummies): identity with value 0, no coupling at all (their
+  pressure is set from their wall particle after the solve).
+With equal masses the matrix is symmetric positive definite.
+"""
+
+import logging
+import time
+
+import numpy as np
+import scipy.sparse as sp
+import scipy.sparse.linalg as spla
+from numba import njit, prange
+
+from .operators import ETA2
+
+log = logging.getLogger(__name__)
+
+UNKNOWN = 0
+DIRICHLET = 1
+EXCLUDED = 2
+
+
+class PPEError(RuntimeError):
+    """The PPE solver did not reach its tolerance."""
+
+    def __init__(self, step, residual, iterations, tol):
+        self.step, self.residual, self.iterations, self.tol = step, residual, iterations, tol
+        super().__init__(
+            f"PPE did not converge at step {step}: relative residual {residual:.3e} "
+            f"after {iterations} iterations (tolerance {tol:.1e})")
+
+
+@njit(cache=True, parallel=True)
+def _count(indptr, jj, role):
+    n = indptr.shape[0] - 1
+    cnt = np.ones(n, np.int64)
+    for a in prange(n):
+        if role[a] != UNKNOWN:
+            continue
+        c = 1
+        for k in range(indptr[a], indptr[a + 1]):
+            if role[jj[k]] == UNKNOWN:
+                c += 1
+        cnt[a] = c
+    return cnt
+
+
+@njit(cache=True, parallel=True)
+def _fill(indptr, jj, r, fij, m, rho, h, role, pvalue, src, aptr, aidx, adat, rhs):
+    n = indptr.shape[0] - 1
+    eta2 = ETA2 * h * h
+    for a in prange(n):
+        s = aptr[a]
+        if role[a] != UNKNOWN:
+            aidx[s] = a
+            adat[s] = 1.0
+            rhs[a] = pvalue[a] if role[a] == DIRICHLET else 0.0
+            continue
+        diag = 0.0
+        b_rhs = -src[a]
+        q = s + 1
+        for k in range(indptr[a], indptr[a + 1]):
+            b = jj[k]
+            rb = role[b]
+            if rb == EXCLUDED:
+                continue
+            rab = rho[a] + rho[b]
+            kab = -8.0 * m * (r[k] * r[k] * fij[k]) / (rab * rab * (r[k] * r[k] + eta2))
+            diag += kab
+            if rb == UNKNOWN:
+                aidx[q] = b
+                adat[q] = -kab
+                q += 1
+            else:
+                b_rhs += kab * pvalue[b]
+        aidx[s] = a
+        adat[s] = diag if diag > 0.0 else 1.0
+        rhs[a] = b_rhs
+
+
+def assemble(nb, m, rho, h, role, pvalue, src):
+    """CSR matrix and right-hand side of the PPE (see module docstring)."""
+    role = np.ascontiguousarray(role, np.int8)
+    cnt = _count(nb.indptr, nb.j, role)
+    n = cnt.shape[0]
+    aptr = np.zeros(n + 1, np.int64)
+    np.cumsum(cnt, out=aptr[1:])
+    nnz = int(aptr[-1])
+    aidx = np.empty(nnz, np.int32)
+    adat = np.empty(nnz)
+    rhs = np.empty(n)
+    _fill(nb.indptr, nb.j, nb.r, nb.fij, m, rho, h, role, pvalue, src, aptr, aidx, adat, rhs)
+    A = sp.csr_matrix((adat, aidx, aptr), shape=(n, n))
+    return A, rhs
+
+
+class PressureSolver:
+    """One interface for the PPE solvers.
+
+    method "amg-cg": conjugate gradients preconditioned by a pyamg smoothed-
+    aggregation V-cycle, warm-started from the last pressure; the hierarchy is
+    reused while the system size is unchanged, rebuilt every `rebuild_every`
+    steps or when iterations double. method "direct": sparse LU (small problems).
+    """
+
+    def __init__(self, method="amg-cg", tol=1e-6, maxiter=500, rebuild_every=50):
+        if method not in ("amg-cg", "direct"):
+            raise ValueError(f"unknown PPE solver {method!r}")
+        self.method, self.tol, self.maxiter, self.rebuild_every = method, tol, maxiter, rebuild_every
+        self._ml = None
+        self._M = None
+        self._n = -1
+        self._age = 0
+        self._iters_at_build = 0
+        self.last_iterations = 0
+        self.last_residual = 0.0
+        self.total_iterations = 0
+        self.solves = 0
+        self.rebuilds = 0
+        self.setup_seconds = 0.0
+
+    def _build(self, A):
+        import pyamg
+        t0 = time.perf_counter()
+        self._ml = pyamg.smoothed_aggregation_solver(A, symmetry="symmetric", max_coarse=500)
+        self._M = self._ml.aspreconditioner(cycle="V")
+        self._n = A.shape[0]
+        self._age = 0
+        self.rebuilds += 1
+        self.setup_seconds += time.perf_counter() - t0
+
+    def solve(self, A, b, x0=None, step=0):
+        bnorm = np.linalg.norm(b)
+        if bnorm == 0.0:
+            self.last_iterations, self.last_residual = 0, 0.0
+            return np.zeros_like(b)
+        if self.method == "direct":
+            x = spla.spsolve(A.tocsc(), b)
+            its = 1
+        else:
+            stale = self._ml is None or self._n != A.shape[0] or self._age >= self.rebuild_every
+            if stale or (self._iters_at_build and self.last_iterations > 2 * self._iters_at_build + 4):
+                self._build(A)
+                stale = True
+            self._age += 1
+            its = 0
+
+            def count(_):
+                nonlocal its
+                its += 1
+
+            x, info = spla.cg(A, b, x0=x0, rtol=self.tol, atol=0.0, maxiter=self.maxiter,
+                              M=self._M, callback=count)
+            if stale:
+                self._iters_at_build = max(its, 1)
+        res = float(np.linalg.norm(b - A @ x) / bnorm)
+        self.last_iterations, self.last_residual = its, res
+        self.total_iterations += its
+        self.solves += 1
+        log.debug("PPE step %d: %d iterations, residual %.2e", step, its, res)
+        if not np.isfinite(res) or res > 2.0 * self.tol:
+            raise PPEError(step, res, its, self.tol)
+        return x

@@ -1,0 +1,200 @@
+"""The ISPH time step (projection method, eqs. 5-12) and the run state.
+
+One step, as the paper writes it (with the options of the case):
+  1. neighbours at r_t; summation density eq. (14); free-surface flags;
+  2. predictor eqs. (5)-(7): u* = u_t + (g + nu0 lap u) dt, viscous term eq. (19);
+  3. PPE eq. (12) with the Laplacian eq. (18), source from the case
+     ('density': (rho0 - rho*)/(rho0 dt^2) with rho* at r* = r_t + u* dt);
+  4. corrector eqs. (8)-(9): u_{t+1} = u* - grad(P)/rho dt;
+  5. position eq. (10): r_{t+1} = r_t + (u_t + u_{t+1})/2 dt + XSPH, then shifting.
+"""
+
+import math
+
+import numpy as np
+
+from . import operators as op
+from .boundaries import Outflow, Piston
+from .geometry import build
+from .kernel import w
+from .neighbours import at_positions, find_neighbours
+from .particles import DUMMY, FLUID, INFLOW_DUMMY, OUTFLOW, WALL
+from .pressure import DIRICHLET, EXCLUDED, UNKNOWN, PressureSolver, assemble
+
+
+class SimulationError(RuntimeError):
+    """A numerical failure: names the condition, the step and the time."""
+
+
+class Simulation:
+    def __init__(self, case):
+        self.case = case
+        self.parts, self.info = build(case)
+        self.dx, self.h = case.numerics.dx, case.h
+        self.rho0 = case.fluid.rho0
+        self.m = self.rho0 * self.dx ** 2
+        self.gx, self.gy = case.gvec
+        self.t = 0.0
+        self.step_no = 0
+        self.dt = None
+        self.acc_max = math.hypot(self.gx, self.gy)
+        pc = case.pressure
+        self.ppe = PressureSolver(pc.solver, pc.tol, pc.maxiter, pc.rebuild_every)
+        channel = case.flume.type == "channel"
+        self.piston = Piston(self.info, case) if channel else None
+        self.outflow = Outflow(self.info, case) if channel else None
+        self.w_dx = w(self.dx, self.h)
+        self.surface = np.zeros(self.parts.n, bool)
+        self.n_fluid0 = self.fluid_count()
+
+    # ------------------------------------------------------------------
+    def fluid_count(self):
+        k = self.parts.kind
+        return int(np.count_nonzero((k == FLUID) | (k == OUTFLOW)))
+
+    def time_step(self):
+        """Fixed dt, or the adaptive limit min(CFL, viscous, force, dt_max)."""
+        num = self.case.numerics
+        if num.dt != "auto":
+            return num.dt
+        k = self.parts.kind
+        v = self.parts.vel[k == FLUID]
+        umax = max(float(np.sqrt((v ** 2).sum(1)).max()) if v.size else 0.0,
+                   self.case.flow.feed_velocity, 1e-6)
+        dt = min(num.cfl * self.h / umax,
+                 0.125 * self.h ** 2 / self.case.fluid.nu,
+                 0.25 * math.sqrt(self.h / max(self.acc_max, 1e-9)),
+                 num.dt_max)
+        if dt < num.dt_min:
+            raise SimulationError(f"dt = {dt:.3e} s fell below numerics.dt_min at step "
+                                  f"{self.step_no}, t = {self.t:.4f} s")
+        return dt
+
+    def step(self):
+        c, P = self.case, self.parts
+        pc = c.pressure
+        dt = self.dt = self.time_step()
+        m, h, rho0 = self.m, self.h, self.rho0
+        kind = P.kind
+        fluid = kind == FLUID
+
+        # 1. neighbours, density, free surface
+        nb = find_neighbours(P.pos, h)
+        args = (nb.indptr, nb.j, nb.rx, nb.ry)
+        rho = op.summation_density(nb.indptr, nb.wij, m, h)
+        P.rho = rho
+        boundary = np.arange(P.n) < P.n_boundary
+        vol = np.where(boundary, m / rho0, m / rho)
+        divr, L, normal = op.geometry(*args, nb.fij, vol)
+        if pc.free_surface == "divergence":
+            surf = (divr < 1.5) | (rho < pc.fs_density * rho0)
+        else:
+            surf = rho < pc.fs_density * rho0
+        solved = op.is_solved(kind)
+        surf &= solved
+        self.surface = surf
+
+        # 2. predictor
+        mode = 1 if c.bed.wall_velocity == "extrapolated" else 0
+        vb = op.shepard_fluid_velocity(nb.indptr, nb.j, nb.wij, kind, P.vel, P.vel, mode,
+                                       P.n_boundary)
+        acc = op.predictor_acceleration(*args, nb.r, nb.fij, m, rho, vb, kind, c.fluid.nu, h,
+                                        self.gx, self.gy)
+        ph = None
+        if pc.hydrostatic:
+            ph = self.hydrostatic_pressure()
+            acc[fluid, 1] -= self.gy  # -grad P_h / rho0 = (0, |g_y|), exactly
+        ustar = P.vel + dt * acc
+
+        # 3. PPE
+        role = np.full(P.n, EXCLUDED, np.int8)
+        role[solved & ~surf] = UNKNOWN
+        role[(solved & surf) | (kind == OUTFLOW)] = DIRICHLET
+        pval = np.where(kind == OUTFLOW, P.p, self.surface_pressure(normal))
+        if ph is not None:
+            pval = pval - ph
+        if pc.source == "density":
+            pos_star = P.pos + dt * np.where(fluid[:, None], ustar, P.vel)
+            nbs = at_positions(nb, pos_star, h)
+            rho_star = op.summation_density(nbs.indptr, nbs.wij, m, h)
+            src = (rho0 - rho_star) / (rho0 * dt * dt)
+        else:
+            src = op.divergence(*args, nb.fij, vol, L, ustar) / dt
+            if pc.source == "mixed" and pc.alpha > 0:
+                # only compression is relaxed: a kernel deficit near the surface is no error
+                src += pc.alpha * np.minimum(rho0 - rho, 0.0) / (rho0 * dt * dt)
+        rho_c = rho if pc.gradient == "symmetric" else np.full(P.n, rho0)
+        A, b = assemble(nb, m, rho_c, h, role, pval, src)
+        x0 = P.p if ph is None else P.p - ph
+        p = self.ppe.solve(A, b, x0=x0, step=self.step_no)
+        # dummies: P' of their wall partner (P_h carries the hydrostatic increment)
+        p = op.boundary_pressure(p, kind, P.partner, P.pos, rho0, self.gx,
+                                 self.gy if ph is None else 0.0)
+        P.p = p if ph is None else p + ph
+
+        # 4. corrector, on the solved part only (P_h is already in the predictor)
+        if pc.gradient == "symmetric":
+            gp = op.gradient_symmetric(*args, nb.fij, m, rho, p)
+        else:
+            gp = op.gradient_corrected(*args, nb.fij, vol, L, p) / rho0
+        unew = np.where(fluid[:, None], ustar - dt * gp, P.vel)
+
+        # 5. positions: eq. (10) + XSPH, then shifting with a Taylor velocity correction
+        dv, ds = op.xsph_and_shift(*args, nb.wij, nb.fij, m, rho, vol, unew, kind, surf,
+                                   c.numerics.xsph, c.numerics.shifting,
+                                   c.numerics.shifting_model == "lind", h, self.dx, dt, self.w_dx)
+        adv = 0.5 * (P.vel + unew) + dv
+        moving = fluid | (kind == OUTFLOW)
+        newpos = P.pos + np.where(moving[:, None], dt * np.where(fluid[:, None], adv, P.vel), 0.0)
+        if c.numerics.shifting > 0:
+            G = op.velocity_gradient(*args, nb.fij, vol, L, unew)
+            newpos += ds
+            unew[:, 0] += G[:, 0] * ds[:, 0] + G[:, 1] * ds[:, 1]
+            unew[:, 1] += G[:, 2] * ds[:, 0] + G[:, 3] * ds[:, 1]
+        a = (unew[fluid] - P.vel[fluid]) / dt
+        self.acc_max = float(np.sqrt((a ** 2).sum(1)).max()) if a.size else 0.0
+        P.vel = unew
+        P.pos = newpos
+
+        # boundaries
+        if self.piston is not None:
+            self.piston.advance(P, self.t, dt)
+            self.outflow.update(P, self.piston.discharge(self.t + dt))
+        self.t += dt
+        self.step_no += 1
+        self._health()
+        return dt
+
+    def hydrostatic_pressure(self):
+        """P_h = rho0 |g_y| (eta_ref - y): the hydrostatic pressure below the flat
+        reference level eta_ref (the initial water surface; the flume frame has the
+        uniform-flow surface parallel to the bed). Linear, so the corrected gradient
+        and the continuous Laplacian of it are exact; only P' = P - P_h is solved."""
+        return self.rho0 * abs(self.gy) * (self.info["surface"] - self.parts.pos[:, 1])
+
+    def surface_pressure(self, normal):
+        """Pressure of free-surface particles: 0 (the paper), or the weight of the half
+        spacing of fluid above the particle centre, rho0 max(-g.n, 0) dx/2."""
+        if self.case.pressure.surface_pressure == "zero":
+            return 0.0
+        gn = -(self.gx * normal[:, 0] + self.gy * normal[:, 1])
+        return self.rho0 * np.maximum(gn, 0.0) * 0.5 * self.dx
+
+    def _health(self):
+        P = self.parts
+        bad = ~np.isfinite(P.pos).all(1) | ~np.isfinite(P.vel).all(1) | ~np.isfinite(P.p)
+        if bad.any():
+            ids = P.pid[bad][:5]
+            raise SimulationError(f"NaN/inf in the particle state at step {self.step_no}, "
+                                  f"t = {self.t:.4f} s, particle ids {ids.tolist()}")
+
+    # accounting -------------------------------------------------------
+    def accounting(self):
+        created = self.piston.created if self.piston else 0
+        deleted = self.outflow.deleted if self.outflow else 0
+        now = self.fluid_count()
+        return dict(particles_initial=self.n_fluid0, particles_created=created,
+                    particles_deleted=deleted, particles_now=now,
+                    particle_balance=self.n_fluid0 + created - deleted - now,
+                    mass_in_kg_per_m=created * self.m, mass_out_kg_per_m=deleted * self.m,
+                    mass_change_kg_per_m=(now - self.n_fluid0) * self.m)
