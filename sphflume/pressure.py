@@ -131,7 +131,6 @@ class PressureSolver:
         t0 = time.perf_counter()
         self._ml = pyamg.smoothed_aggregation_solver(A, symmetry="symmetric", max_coarse=500)
         self._M = self._ml.aspreconditioner(cycle="V")
-        self._n = A.shape[0]
         self._age = 0
         self.rebuilds += 1
         self.setup_seconds += time.perf_counter() - t0
@@ -145,7 +144,18 @@ class PressureSolver:
             x = spla.spsolve(A.tocsc(), b)
             its = 1
         else:
-            stale = self._ml is None or self._n != A.shape[0] or self._age >= self.rebuild_every
+            n = A.shape[0]
+            # pad to a fixed capacity with identity rows, so that the hierarchy survives
+            # the few particles created or deleted each step (its size must not change)
+            if self._ml is None or n > self._n or n < self._n - 2048:
+                self._n = (n // 1024 + 1) * 1024
+                self._ml = None
+            pad = self._n - n
+            if pad:
+                A = sp.block_diag((A, sp.identity(pad, format="csr")), format="csr")
+                b = np.concatenate([b, np.zeros(pad)])
+                x0 = None if x0 is None else np.concatenate([x0, np.zeros(pad)])
+            stale = self._ml is None or self._age >= self.rebuild_every
             if stale or (self._iters_at_build and self.last_iterations > 2 * self._iters_at_build + 4):
                 self._build(A)
                 stale = True
@@ -160,6 +170,8 @@ class PressureSolver:
                               M=self._M, callback=count)
             if stale:
                 self._iters_at_build = max(its, 1)
+            if pad:
+                A, b, x = A[:n, :n], b[:n], x[:n]
         res = float(np.linalg.norm(b - A @ x) / bnorm)
         self.last_iterations, self.last_residual = its, res
         self.total_iterations += its

@@ -1,0 +1,66 @@
+"""Command line: `sphflume run CASE [--set K=V]... [--out DIR]`, `sphflume fields`.
+
+Exit codes: 0 finished, 2 bad input, 3 numerical failure, 130 interrupted.
+"""
+
+import argparse
+import sys
+
+from .case import CaseError, field_table, load, warnings_for
+
+
+class _Parser(argparse.ArgumentParser):
+    def error(self, message):  # one line, exit 2, no usage dump
+        print(f"sphflume: error: {message}", file=sys.stderr)
+        sys.exit(2)
+
+
+def main(argv=None):
+    ap = _Parser(prog="sphflume", description="ISPH numerical flume (Tan et al. 2015)")
+    sub = ap.add_subparsers(dest="cmd", required=True)
+    r = sub.add_parser("run", help="run a case file")
+    r.add_argument("case", help="case TOML file, e.g. cases/laminar-d010.toml")
+    r.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
+                   help="override a field, e.g. --set flow.depth=0.15 (repeatable)")
+    r.add_argument("--out", default=None, help="output folder (default results/<case name>)")
+    r.add_argument("--quiet", action="store_true", help="no progress bar")
+    c = sub.add_parser("check", help="validate a case and print it fully resolved")
+    c.add_argument("case")
+    c.add_argument("--set", action="append", default=[], metavar="KEY=VALUE")
+    sub.add_parser("fields", help="print the table of every case field")
+    args = ap.parse_args(argv)
+
+    if args.cmd == "fields":
+        print(field_table())
+        return 0
+    try:
+        case = load(args.case, args.set)
+    except CaseError as e:
+        print(f"sphflume: bad input: {e}", file=sys.stderr)
+        return 2
+    for w in warnings_for(case):
+        print(f"sphflume: warning: {w}", file=sys.stderr)
+    if args.cmd == "check":
+        import tomli_w
+        print(tomli_w.dumps(case.to_dict()))
+        return 0
+    from .runner import run
+    summary = run(case, args.out, quiet=args.quiet)
+    out = summary["output_dir"]
+    status = summary["status"]
+    print(f"sphflume: {status} after {summary['steps']} steps, t = {summary['t_end_s']:.3f} s, "
+          f"wall {summary['wall_time_s']:.1f} s; results in {out}/ (summary.json, profile.csv, "
+          "profile.png, particles.png, particles.pvd)")
+    if "profile_l2_error" in summary:
+        print(f"sphflume: profile at x = {summary['profile_section_x_m']:.3f} m: relative L2 error "
+              f"{summary['profile_l2_error']:.4f} against eq. (20)")
+    if status == "failed":
+        print(f"sphflume: failed: {summary.get('reason')}", file=sys.stderr)
+        return 3
+    if status == "interrupted":
+        return 130
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

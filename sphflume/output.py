@@ -1,0 +1,114 @@
+"""Files a person opens: VTU series + .pvd (ParaView), npz snapshots, CSV, PNG,
+JSON. Every file is written to a temporary name in the same folder and renamed,
+so an interrupted run never leaves a half-written file."""
+
+import json
+import os
+import tempfile
+from pathlib import Path
+
+import numpy as np
+
+from .particles import KIND_NAMES
+
+
+def atomic_write(path, writer, suffix=""):
+    """Call writer(tmp_path), then rename tmp_path onto path."""
+    path = Path(path)
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix="." + path.name, suffix=suffix)
+    os.close(fd)
+    try:
+        writer(tmp)
+        os.replace(tmp, path)
+    except BaseException:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
+        raise
+
+
+def write_text(path, text):
+    atomic_write(path, lambda p: Path(p).write_text(text))
+
+
+def write_json(path, data):
+    write_text(path, json.dumps(data, indent=2, sort_keys=False) + "\n")
+
+
+def write_vtu(path, parts, extra=None):
+    """Particles as VTK vertex cells with velocity, pressure, density, kind, id."""
+    import meshio
+    n = parts.n
+    pts = np.zeros((n, 3))
+    pts[:, :2] = parts.pos
+    vel = np.zeros((n, 3))
+    vel[:, :2] = parts.vel
+    data = {"velocity": vel, "pressure": parts.p.astype(float), "density": parts.rho.astype(float),
+            "kind": parts.kind.astype(np.int32), "id": parts.pid.astype(np.int64),
+            "speed": np.hypot(parts.vel[:, 0], parts.vel[:, 1])}
+    for k, v in (extra or {}).items():
+        data[k] = np.asarray(v)
+    mesh = meshio.Mesh(pts, [("vertex", np.arange(n).reshape(-1, 1))], point_data=data)
+    atomic_write(path, lambda p: meshio.write(p, mesh, file_format="vtu", binary=True), ".vtu")
+
+
+def write_pvd(path, entries):
+    """ParaView collection of (time, file name) pairs."""
+    rows = "\n".join(f'    <DataSet timestep="{t:.6g}" part="0" file="{f}"/>' for t, f in entries)
+    write_text(path, '<?xml version="1.0"?>\n<VTKFile type="Collection" version="0.1">\n'
+               f'  <Collection>\n{rows}\n  </Collection>\n</VTKFile>\n')
+
+
+def write_npz(path, parts, t, step):
+    def w(p):
+        with open(p, "wb") as fh:
+            np.savez_compressed(fh, pos=parts.pos, vel=parts.vel, p=parts.p, rho=parts.rho,
+                                kind=parts.kind, id=parts.pid, t=t, step=step,
+                                kind_names=np.array([KIND_NAMES[k] for k in sorted(KIND_NAMES)]))
+    atomic_write(path, w, ".npz")
+
+
+def write_profile_csv(path, y, u, u_ref, extra=None):
+    cols = {"y": y, "u": u, "u_ref": u_ref, **(extra or {})}
+    lines = [",".join(cols)]
+    for row in zip(*cols.values()):
+        lines.append(",".join(f"{v:.6g}" for v in row))
+    write_text(path, "\n".join(lines) + "\n")
+
+
+def plot_profile(path, y, u, u_ref, title, extra=None):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    fig, ax = plt.subplots(figsize=(5, 5))
+    ax.plot(u_ref, y, "k-", label="eq. (20)")
+    ax.plot(u, y, "o", ms=4, label="sphflume (time-averaged)")
+    for name, vals in (extra or {}).items():
+        ax.plot(vals, y, "--", label=name)
+    ax.set_xlabel("u (m/s)")
+    ax.set_ylabel("y above the bed (m)")
+    ax.set_title(title, fontsize=9)
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    atomic_write(path, lambda p: fig.savefig(p, dpi=120, format="png"), ".png")
+    plt.close(fig)
+
+
+def plot_particles(path, parts, title):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    x, y = parts.pos[:, 0], parts.pos[:, 1]
+    span = max(x.max() - x.min(), 1e-9) / max(y.max() - y.min(), 1e-9)
+    fig, ax = plt.subplots(figsize=(min(4 + 2.5 * span, 24), 4))
+    b = np.arange(parts.n) < parts.n_boundary
+    ax.scatter(x[b], y[b], s=1, c="0.6", lw=0)
+    sc = ax.scatter(x[~b], y[~b], s=2, c=np.hypot(*parts.vel[~b].T), cmap="viridis", lw=0)
+    fig.colorbar(sc, ax=ax, label="speed (m/s)", fraction=0.03)
+    ax.set_aspect("equal")
+    ax.set_title(title, fontsize=9)
+    ax.set_xlabel("x (m)")
+    ax.set_ylabel("y (m)")
+    fig.tight_layout()
+    atomic_write(path, lambda p: fig.savefig(p, dpi=110, format="png"), ".png")
+    plt.close(fig)

@@ -1,0 +1,173 @@
+"""Running a case: the time loop with progress, snapshots on a cadence, the
+time-averaged profile, and the summary. Ctrl-C stops cleanly after writing what
+the run has."""
+
+import dataclasses
+import json
+import math
+import os
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import tomli_w
+
+from . import analysis, output
+from .particles import FLUID, OUTFLOW, WALL
+from .solver import Simulation
+
+
+def _threads(n):
+    from threadpoolctl import threadpool_limits
+    threadpool_limits(1)  # BLAS threads would fight numba's (PERFORMANCE.md)
+    if n:
+        import numba
+        numba.set_num_threads(min(n, numba.config.NUMBA_NUM_THREADS))
+
+
+class ProfileSampler:
+    """Time average of the velocity profile at x = section (MLS kernel interpolation
+    of the fluid velocity at the particle-row heights), over the final window."""
+
+    def __init__(self, case, info):
+        self.case = case
+        dx = case.numerics.dx
+        bed = float(np.interp(case.output.section, info["poly"][:, 0], info["poly"][:, 1]))
+        self.points, self.y = analysis.profile_points(case.output.section, info["depth"], dx, bed)
+        self.t_start = case.run.t_end - case.output.average_window
+        self.next_t = self.t_start
+        self.sum = np.zeros((self.y.size, 2))
+        self.sum_p = np.zeros(self.y.size)
+        self.n = 0
+        self.last = None  # last instantaneous profile (for steadiness)
+
+    def maybe_sample(self, sim, force=False):
+        if sim.t + 1e-12 < self.next_t and not force:
+            return
+        P = sim.parts
+        f = (P.kind == FLUID) | (P.kind == OUTFLOW)
+        vol = sim.m / P.rho[f]
+        vals = np.column_stack([P.vel[f], P.p[f]])
+        res = analysis.interpolate(P.pos[f], vol, vals, self.points, sim.h, "mls")
+        self.last = res
+        if sim.t + 1e-12 >= self.t_start:
+            ok = np.isfinite(res[:, 0])
+            self.sum[ok] += res[ok, :2]
+            self.sum_p[ok] += res[ok, 2]
+            self.n += 1
+            self.next_t = sim.t + self.case.output.average_every
+
+    def mean(self):
+        if self.n == 0:
+            return None
+        return self.sum / self.n, self.sum_p / self.n
+
+
+def run(case, out_dir=None, quiet=False, progress=True):
+    """Run a case into out_dir; returns the summary dict."""
+    _threads(case.run.threads)
+    out = Path(out_dir or Path("results") / case.case.name)
+    out.mkdir(parents=True, exist_ok=True)
+    (out / "vtu").mkdir(exist_ok=True)
+    (out / "snapshots").mkdir(exist_ok=True)
+    output.write_text(out / "case.toml", tomli_w.dumps(case.to_dict()))
+    sim = Simulation(case)
+    sampler = ProfileSampler(case, sim.info)
+    pvd = []
+    summary = dict(case=case.case.name, status="running", output_dir=str(out))
+    output.write_json(out / "summary.json", summary)
+    next_out = 0.0
+    n_out = 0
+    t0 = time.perf_counter()
+    particle_steps = 0
+    bar = None
+    if progress and not quiet:
+        from tqdm import tqdm
+        bar = tqdm(total=case.run.t_end, unit="s", file=sys.stderr, dynamic_ncols=True,
+                   mininterval=1.0 if sys.stderr.isatty() else 30.0,
+                   bar_format="{l_bar}{bar}| {n:.3f}/{total:.3f} s [{elapsed}<{remaining}] {postfix}")
+    status, reason = "finished", None
+
+    def snapshot():
+        nonlocal n_out
+        name = f"step_{n_out:05d}.vtu"
+        output.write_vtu(out / "vtu" / name, sim.parts)
+        output.write_npz(out / "snapshots" / f"step_{n_out:05d}.npz", sim.parts, sim.t, sim.step_no)
+        pvd.append((sim.t, f"vtu/{name}"))
+        output.write_pvd(out / "particles.pvd", pvd)
+        n_out += 1
+
+    try:
+        while sim.t < case.run.t_end - 1e-12:
+            if sim.t + 1e-12 >= next_out:
+                if case.output.vtu:
+                    snapshot()
+                next_out += case.output.interval
+            dt = sim.step()
+            particle_steps += sim.parts.n
+            sampler.maybe_sample(sim)
+            if bar is not None and (sim.step_no % 10 == 0):
+                bar.n = min(sim.t, case.run.t_end)
+                bar.set_postfix_str(f"dt={dt:.2e} N={sim.parts.n} ppe={sim.ppe.last_iterations}",
+                                    refresh=True)
+    except KeyboardInterrupt:
+        status, reason = "interrupted", "Ctrl-C"
+    except Exception as e:  # numerical failure: keep what we have, report it
+        status, reason = "failed", f"{type(e).__name__}: {e}"
+    finally:
+        if bar is not None:
+            bar.n = min(sim.t, case.run.t_end)
+            bar.close()
+    wall = time.perf_counter() - t0
+    if case.output.vtu:
+        try:
+            snapshot()
+        except Exception:  # a state that cannot be written is reported below anyway
+            pass
+    summary.update(_finish(case, sim, sampler, out, wall, particle_steps))
+    summary["status"] = status
+    if reason:
+        summary["reason"] = reason
+    output.write_json(out / "summary.json", summary)
+    return summary
+
+
+def _finish(case, sim, sampler, out, wall, particle_steps):
+    P = sim.parts
+    s = dict(
+        particles_total=int(P.n), particles_fluid=int(np.count_nonzero(P.kind == FLUID)),
+        particles_boundary=int(P.n_boundary), steps=int(sim.step_no), t_end_s=float(sim.t),
+        wall_time_s=round(wall, 3),
+        particle_steps_per_s=round(particle_steps / wall, 1) if wall > 0 else None,
+        ppe_iterations_mean=round(sim.ppe.total_iterations / max(sim.ppe.solves, 1), 2),
+        ppe_rebuilds=sim.ppe.rebuilds, dt_last_s=sim.dt,
+        **sim.accounting(),
+    )
+    if case.flume.type == "channel":
+        s["u_max_eq20_m_per_s"] = case.u_max
+        s["feed_velocity_m_per_s"] = case.flow.feed_velocity
+    mean = sampler.mean()
+    if mean is None:
+        return s
+    uv, pm = mean
+    u = uv[:, 0]
+    y = sampler.y
+    if case.flume.type == "channel":
+        u_ref = analysis.laminar_profile(y, sim.info["depth"], case.u_max)
+        l2, linf = analysis.profile_errors(u, u_ref)
+        s.update(profile_section_x_m=case.output.section, profile_samples=sampler.n,
+                 profile_l2_error=round(l2, 5), profile_max_error=round(linf, 5),
+                 near_bed_u_m_per_s=float(u[0]), near_bed_u_ref_m_per_s=float(u_ref[0]))
+        output.write_profile_csv(out / "profile.csv", y, u, u_ref)
+        output.plot_profile(out / "profile.png", y, u, u_ref,
+                            f"{case.case.name}: x = {case.output.section:.2f} m, L2 = {l2:.3f}")
+    else:
+        g = abs(sim.gy)
+        p_ref = analysis.hydrostatic(sampler.points[:, 1], sim.info["surface"], case.fluid.rho0, g)
+        l2, linf = analysis.profile_errors(pm, p_ref)
+        s.update(pressure_profile_l2_error=round(l2, 5), pressure_profile_max_error=round(linf, 5))
+        output.write_profile_csv(out / "profile.csv", y, u, np.zeros_like(u),
+                                 {"p": pm, "p_ref": p_ref})
+    output.plot_particles(out / "particles.png", P, f"{case.case.name}, t = {sim.t:.2f} s")
+    return s
