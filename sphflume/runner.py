@@ -166,7 +166,16 @@ def _finish(case, sim, sampler, out, wall, particle_steps):
         g = abs(sim.gy)
         p_ref = analysis.hydrostatic(sampler.points[:, 1], sim.info["surface"], case.fluid.rho0, g)
         l2, linf = analysis.profile_errors(pm, p_ref)
-        s.update(pressure_profile_l2_error=round(l2, 5), pressure_profile_max_error=round(linf, 5))
+        depth = sim.info["depth"]
+        f = P.kind == FLUID
+        speed = np.hypot(*P.vel[f].T)
+        # bottom pressure: the lowest sample extrapolated hydrostatically to the bed line
+        p_bed = pm[0] + case.fluid.rho0 * g * y[0]
+        s.update(pressure_profile_l2_error=round(l2, 5), pressure_profile_max_error=round(linf, 5),
+                 bottom_pressure_pa=round(float(p_bed), 2),
+                 bottom_pressure_ratio=round(float(p_bed / (case.fluid.rho0 * g * depth)), 5),
+                 speed_max_over_sqrt_gH=round(float(speed.max() / np.sqrt(g * depth)), 5),
+                 speed_rms_over_sqrt_gH=round(float(np.sqrt((speed ** 2).mean()) / np.sqrt(g * depth)), 5))
         output.write_profile_csv(out / "profile.csv", y, u, np.zeros_like(u),
                                  {"p": pm, "p_ref": p_ref})
     output.plot_particles(out / "particles.png", P, f"{case.case.name}, t = {sim.t:.2f} s")

@@ -91,7 +91,9 @@ class Simulation:
         else:
             surf = rho < pc.fs_density * rho0
         solved = op.is_solved(kind)
-        surf &= solved
+        # a wall particle is dry (Dirichlet) well clear of the fluid rule's threshold: the
+        # wall at the water line sits at rho ~ 0.956 rho0 and must not flicker
+        surf = np.where(kind == FLUID, surf, rho < 0.9 * rho0) & solved
         self.surface = surf
 
         # 2. predictor
@@ -121,8 +123,11 @@ class Simulation:
         else:
             src = op.divergence(*args, nb.fij, vol, L, ustar) / dt
             if pc.source == "mixed" and pc.alpha > 0:
-                # only compression is relaxed: a kernel deficit near the surface is no error
-                src += pc.alpha * np.minimum(rho0 - rho, 0.0) / (rho0 * dt * dt)
+                # density relaxation: compression everywhere, expansion only where the
+                # kernel is full (a deficit near the surface is truncation, not error)
+                near = self._near_surface(nb, surf)
+                drho = np.where(near, np.minimum(rho0 - rho, 0.0), rho0 - rho)
+                src += pc.alpha * drho / (rho0 * dt * dt)
         rho_c = rho if pc.gradient == "symmetric" else np.full(P.n, rho0)
         A, b = assemble(nb, m, rho_c, h, role, pval, src)
         x0 = P.p if ph is None else P.p - ph
@@ -164,6 +169,12 @@ class Simulation:
         self.step_no += 1
         self._health()
         return dt
+
+    @staticmethod
+    def _near_surface(nb, surf):
+        """Particles that are free surface or have a free-surface neighbour."""
+        c = np.concatenate([[0], np.cumsum(surf[nb.j])])
+        return surf | ((c[nb.indptr[1:]] - c[nb.indptr[:-1]]) > 0)
 
     def hydrostatic_pressure(self):
         """P_h = rho0 |g_y| (eta_ref - y): the hydrostatic pressure below the flat

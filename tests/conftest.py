@@ -1,0 +1,45 @@
+import os
+
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+
+import numpy as np
+import pytest
+
+from sphflume import operators as op
+from sphflume.neighbours import find_neighbours
+
+
+def lattice(n, dx, jitter=0.0, seed=0):
+    X, Y = np.meshgrid((np.arange(n) + 0.5) * dx, (np.arange(n) + 0.5) * dx, indexing="ij")
+    pos = np.column_stack([X.ravel(), Y.ravel()])
+    if jitter:
+        pos += np.random.default_rng(seed).uniform(-jitter, jitter, pos.shape) * dx
+    return pos
+
+
+class Cloud:
+    """A particle lattice with neighbours, density, volumes and the correction."""
+
+    def __init__(self, n=30, dx=0.01, jitter=0.0, seed=0, rho0=1000.0):
+        self.dx, self.h, self.rho0 = dx, 1.2 * dx, rho0
+        self.m = rho0 * dx * dx
+        self.pos = lattice(n, dx, jitter, seed)
+        self.nb = find_neighbours(self.pos, self.h)
+        nb = self.nb
+        self.rho = op.summation_density(nb.indptr, nb.wij, self.m, self.h)
+        self.vol = self.m / self.rho
+        self.divr, self.L, self.normal = op.geometry(nb.indptr, nb.j, nb.rx, nb.ry, nb.fij, self.vol)
+        c = (n * dx) / 2
+        # particles whose kernel support lies fully inside the lattice
+        self.inner = np.abs(self.pos - c).max(1) < c - 2.5 * self.h
+        self.args = (nb.indptr, nb.j, nb.rx, nb.ry)
+
+
+@pytest.fixture
+def cloud():
+    return Cloud()
+
+
+@pytest.fixture
+def jittered():
+    return Cloud(jitter=0.1, seed=3)

@@ -1,0 +1,69 @@
+"""Case files: validation, overrides, derived defaults, and the CLI's bad-input path."""
+
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from sphflume import case as C
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def test_shipped_cases_validate():
+    for f in sorted((ROOT / "cases").glob("*.toml")):
+        c = C.load(f)
+        assert c.case.name == f.stem
+
+
+def test_laminar_defaults_are_derived():
+    c = C.load(ROOT / "cases" / "laminar-d010.toml")
+    assert c.u_max == pytest.approx(9.81 * 4e-4 * 0.01 / 2e-4)
+    assert c.flow.feed_velocity == pytest.approx(2 / 3 * c.u_max)
+    ldev = C.development_length(0.1, c.flow.feed_velocity, 1e-4)
+    assert ldev == pytest.approx(2.33, abs=0.01)  # FLUME-NOTES: about 2.3 m
+    assert c.flume.length == pytest.approx(ldev + 1.2, abs=0.005)
+    assert c.output.section == pytest.approx(c.flume.length - 0.6)
+
+
+def test_overrides():
+    c = C.load(ROOT / "cases" / "laminar-d010.toml",
+               ["flow.depth=0.15", "numerics.dt=auto", "numerics.dt=2e-4", "case.name=x"])
+    assert c.flow.depth == 0.15 and c.numerics.dt == 2e-4 and c.case.name == "x"
+
+
+@pytest.mark.parametrize("override, key", [
+    ("flow.depth=-1", "flow.depth"),
+    ("flow.depth=0.6", "flow.depth"),
+    ("numerics.dx=0.05", "numerics.dx"),
+    ("numerics.dt=fast", "numerics.dt"),
+    ("numerics.xsph=yes", "numerics.xsph"),
+    ("pressure.solver=gmres", "pressure.solver"),
+    ("flow.colour=1", "flow.colour"),
+    ("nosuch.key=1", "nosuch"),
+    ("flow.depth", "--set"),
+    ("output.section=99", "output.section"),
+])
+def test_bad_values_name_the_field(override, key):
+    with pytest.raises(C.CaseError) as e:
+        C.load(ROOT / "cases" / "laminar-d010.toml", [override])
+    assert e.value.key == key
+    assert "\n" not in str(e.value)
+
+
+def _cli(*args):
+    return subprocess.run([sys.executable, "-m", "sphflume.cli", *args], capture_output=True,
+                          text=True, cwd=ROOT)
+
+
+def test_cli_bad_input_is_one_line_exit_2(tmp_path):
+    bad = tmp_path / "bad.toml"
+    bad.write_text("[flow\ndepth = ")
+    for args in (["run", str(bad)], ["run", "no/such/file.toml"],
+                 ["run", "cases/laminar-d010.toml", "--set", "flow.depth=-3"],
+                 ["run", "cases/laminar-d010.toml", "--bogus"]):
+        r = _cli(*args)
+        assert r.returncode == 2, (args, r.stderr)
+        assert "Traceback" not in r.stderr
+        assert len(r.stderr.strip().splitlines()) == 1, r.stderr

@@ -1,0 +1,93 @@
+import numpy as np
+import pytest
+
+from sphflume import operators as op
+from sphflume.neighbours import find_neighbours
+from sphflume.pressure import DIRICHLET, UNKNOWN, assemble
+
+from conftest import Cloud
+
+
+def test_neighbour_list_is_symmetric_and_complete():
+    c = Cloud(n=12, jitter=0.2)
+    nb = c.nb
+    pairs = {(a, int(b)) for a in range(len(c.pos)) for b in nb.j[nb.indptr[a]:nb.indptr[a + 1]]}
+    d = np.hypot(*(c.pos[:, None, :] - c.pos[None, :, :]).transpose(2, 0, 1))
+    brute = {(a, b) for a, b in zip(*np.nonzero(d < 2 * c.h)) if a != b}
+    assert pairs == brute
+
+
+def test_summation_density_of_a_lattice():
+    c = Cloud()
+    # eq. (14) on a square lattice with h = 1.2 dx: within 0.05% of rho0
+    assert np.abs(c.rho[c.inner] / c.rho0 - 1).max() < 5e-4
+    assert np.abs(c.divr[c.inner] - 2).max() < 0.02
+
+
+@pytest.mark.parametrize("jitter", [0.0, 0.1])
+def test_corrected_gradient_is_exact_for_linear_fields(jitter):
+    c = Cloud(jitter=jitter, seed=1)
+    f = 3 * c.pos[:, 0] - 2 * c.pos[:, 1] + 7
+    g = op.gradient_corrected(*c.args, c.nb.fij, c.vol, c.L, f)
+    # everywhere, including the truncated kernels at the edges
+    assert np.abs(g - [3, -2]).max() < 1e-9
+
+
+def test_symmetric_gradient_error_on_a_linear_field():
+    c = Cloud()
+    f = 3 * c.pos[:, 0] - 2 * c.pos[:, 1]
+    g = op.gradient_symmetric(*c.args, c.nb.fij, c.m, c.rho, f) * c.rho[:, None]
+    err = np.abs(g[c.inner] - [3, -2]).max() / 3
+    # eq. (15) on a regular lattice: measured 0.9% error (no first-order correction)
+    assert err < 0.02
+
+
+def test_corrected_divergence_exact_for_linear_velocity(jittered):
+    c = jittered
+    u = np.column_stack([2 * c.pos[:, 0] + c.pos[:, 1], 3 * c.pos[:, 1] - c.pos[:, 0]])
+    d = op.divergence(*c.args, c.nb.fij, c.vol, c.L, u)
+    assert np.abs(d - 5).max() < 1e-9
+
+
+def test_velocity_gradient_exact_for_linear_velocity(jittered):
+    c = jittered
+    u = np.column_stack([2 * c.pos[:, 0] + c.pos[:, 1], 3 * c.pos[:, 1] - c.pos[:, 0]])
+    G = op.velocity_gradient(*c.args, c.nb.fij, c.vol, c.L, u)
+    assert np.abs(G - [2, 1, -1, 3]).max() < 1e-9
+
+
+def _laplacian(c, p):
+    n = len(c.pos)
+    role = np.where(c.inner, UNKNOWN, DIRICHLET).astype(np.int8)
+    A, b = assemble(c.nb, c.m, np.full(n, c.rho0), c.h, role, p, np.zeros(n))
+    # unknown rows: A p - b = -lap(p)/rho (eq. 18)
+    return -(A @ p - b)[c.inner] * c.rho0
+
+
+def test_ppe_laplacian_of_a_quadratic_on_a_lattice():
+    c = Cloud()
+    p = c.pos[:, 0] ** 2 + c.pos[:, 1] ** 2
+    lap = _laplacian(c, p)
+    # eq. (18) on a regular lattice: measured error 1.9% (eta^2 = 0.01 h^2 and truncation)
+    assert np.abs(lap / 4 - 1).max() < 0.025
+
+
+def test_viscous_term_of_a_quadratic_velocity():
+    c = Cloud()
+    n = len(c.pos)
+    u = np.column_stack([c.pos[:, 1] ** 2, np.zeros(n)])
+    kind = np.zeros(n, np.int8)
+    acc = op.predictor_acceleration(*c.args, c.nb.r, c.nb.fij, c.m, c.rho, u, kind, 1.0, c.h,
+                                    0.0, 0.0)
+    # eq. (19): nu lap u = (2 nu, 0)
+    assert np.abs(acc[c.inner, 0] / 2 - 1).max() < 0.03
+    assert np.abs(acc[c.inner, 1]).max() < 1e-6
+
+
+def test_symmetric_pressure_force_conserves_momentum():
+    c = Cloud(n=20, jitter=0.25, seed=7)
+    p = np.random.default_rng(2).uniform(0, 1000, len(c.pos))
+    g = op.gradient_symmetric(*c.args, c.nb.fij, c.m, c.rho, p)
+    force = (c.m * g).sum(0)
+    scale = (c.m * np.abs(g)).sum(0)
+    assert np.all(np.abs(force) < 1e-12 * scale)
