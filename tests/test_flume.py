@@ -1,0 +1,53 @@
+"""A short, coarse laminar flume: the piston melts, the outflow deletes, the bed
+slows the flow, and every particle is accounted for."""
+
+import numpy as np
+import pytest
+
+from sphflume import case as C
+from sphflume.runner import run
+
+from test_case import ROOT
+
+
+@pytest.fixture(scope="module")
+def flume(tmp_path_factory):
+    out = tmp_path_factory.mktemp("flume")
+    c = C.load(ROOT / "cases" / "laminar-d010.toml",
+               ["numerics.dx=0.02", "flume.length=1.0", "output.section=0.6", "run.t_end=4.0",
+                "output.average_window=1.0", "output.interval=1.0"])
+    return run(c, out, quiet=True), out, c
+
+
+def test_flume_runs_and_accounts_for_every_particle(flume):
+    s, out, c = flume
+    assert s["status"] == "finished"
+    assert s["particles_created"] > 0 and s["particles_deleted"] > 0
+    # fed - removed = change in the domain, to the particle
+    assert s["particle_balance"] == 0
+    assert s["particles_initial"] + s["particles_created"] - s["particles_deleted"] == s["particles_now"]
+    assert s["mass_in_kg_per_m"] - s["mass_out_kg_per_m"] == pytest.approx(s["mass_change_kg_per_m"])
+
+
+def test_flume_profile_shape(flume):
+    s, out, c = flume
+    d = np.genfromtxt(out / "profile.csv", delimiter=",", names=True)
+    # the no-slip bed has begun to act: the bottom row is slower than the surface and
+    # slower than the feed velocity; the profile grows with height
+    assert d["u"][0] < 0.8 * d["u"][-1]
+    assert d["u"][0] < c.flow.feed_velocity
+    assert np.all(np.diff(d["u"]) > -0.01)
+    # discharge through the section within 10% of the piston's
+    q = np.sum(d["u"]) * c.numerics.dx
+    assert q == pytest.approx(c.flow.feed_velocity * 0.1, rel=0.10)
+
+
+def test_flume_writes_a_paraview_series(flume):
+    s, out, c = flume
+    import meshio
+    pvd = (out / "particles.pvd").read_text()
+    files = [line.split('file="')[1].split('"')[0] for line in pvd.splitlines() if "file=" in line]
+    assert len(files) >= 4
+    m = meshio.read(out / files[-1])
+    assert {"velocity", "pressure", "density", "kind"} <= set(m.point_data)
+    assert (out / "profile.png").stat().st_size > 1000
