@@ -1,0 +1,67 @@
+"""Throughput of the ISPH step on laminar-d010 (plug start, the flowing flume).
+
+Prints one line per case: case= particles= steps= wall_s= particle_steps_per_s=
+ppe_iters= dt= , after a warm-up (numba compilation and the first AMG set-up),
+then a profile of where the time goes (cProfile, top functions).
+
+    OPENBLAS_NUM_THREADS=1 python benchmarks/throughput.py [--steps 500] [--dx 0.005 0.0025]
+"""
+
+import argparse
+import cProfile
+import os
+import pstats
+import time
+
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+
+import numba  # noqa: E402
+from threadpoolctl import threadpool_limits  # noqa: E402
+
+from sphflume import case as C  # noqa: E402
+from sphflume.solver import Simulation  # noqa: E402
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+
+
+def bench(dx, steps, warmup, threads, profile):
+    c = C.load(os.path.join(ROOT, "cases", "laminar-d010.toml"), [f"numerics.dx={dx}"])
+    sim = Simulation(c)
+    for _ in range(warmup):
+        sim.step()
+    it0, n0 = sim.ppe.total_iterations, sim.ppe.solves
+    ps = 0
+    prof = cProfile.Profile() if profile else None
+    t0 = time.perf_counter()
+    if prof:
+        prof.enable()
+    for _ in range(steps):
+        sim.step()
+        ps += sim.parts.n
+    if prof:
+        prof.disable()
+    wall = time.perf_counter() - t0
+    iters = (sim.ppe.total_iterations - it0) / max(sim.ppe.solves - n0, 1)
+    print(f"case=laminar-d010@dx={dx} particles={sim.parts.n} steps={steps} wall_s={wall:.2f} "
+          f"particle_steps_per_s={ps / wall:.0f} ppe_iters={iters:.1f} dt={sim.dt:.2e} "
+          f"threads={threads} ppe_tol={c.pressure.tol:g} openblas_threads=1", flush=True)
+    if prof:
+        pstats.Stats(prof).sort_stats("tottime").print_stats(12)
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--steps", type=int, default=500)
+    ap.add_argument("--warmup", type=int, default=50)
+    ap.add_argument("--dx", type=float, nargs="+", default=[0.005, 0.0025])
+    ap.add_argument("--threads", type=int, default=2)
+    ap.add_argument("--profile", action="store_true", help="print where the time goes")
+    a = ap.parse_args()
+    numba.set_num_threads(min(a.threads, numba.config.NUMBA_NUM_THREADS))
+    with threadpool_limits(1):
+        for dx in a.dx:
+            bench(dx, a.steps, a.warmup, a.threads, a.profile)
+
+
+if __name__ == "__main__":
+    main()
