@@ -24,8 +24,8 @@ from sphflume.solver import Simulation  # noqa: E402
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
 
-def bench(dx, steps, warmup, threads, profile):
-    c = C.load(os.path.join(ROOT, "cases", "laminar-d010.toml"), [f"numerics.dx={dx}"])
+def bench(dx, steps, warmup, threads, profile, overrides):
+    c = C.load(os.path.join(ROOT, "cases", "laminar-d010.toml"), [f"numerics.dx={dx}", *overrides])
     sim = Simulation(c)
     for _ in range(warmup):
         sim.step()
@@ -37,12 +37,12 @@ def bench(dx, steps, warmup, threads, profile):
         prof.enable()
     for _ in range(steps):
         sim.step()
-        ps += sim.parts.n
+        ps += sim.n_active
     if prof:
         prof.disable()
     wall = time.perf_counter() - t0
     iters = (sim.ppe.total_iterations - it0) / max(sim.ppe.solves - n0, 1)
-    print(f"case=laminar-d010@dx={dx} particles={sim.parts.n} steps={steps} wall_s={wall:.2f} "
+    print(f"case=laminar-d010@dx={dx} particles={sim.n_active} steps={steps} wall_s={wall:.2f} "
           f"particle_steps_per_s={ps / wall:.0f} ppe_iters={iters:.1f} dt={sim.dt:.2e} "
           f"threads={threads} ppe_tol={c.pressure.tol:g} openblas_threads=1", flush=True)
     if prof:
@@ -56,11 +56,12 @@ def main():
     ap.add_argument("--dx", type=float, nargs="+", default=[0.005, 0.0025])
     ap.add_argument("--threads", type=int, default=2)
     ap.add_argument("--profile", action="store_true", help="print where the time goes")
+    ap.add_argument("--set", action="append", default=[], help="case override, e.g. numerics.dt=2e-4")
     a = ap.parse_args()
     numba.set_num_threads(min(a.threads, numba.config.NUMBA_NUM_THREADS))
     with threadpool_limits(1):
         for dx in a.dx:
-            bench(dx, a.steps, a.warmup, a.threads, a.profile)
+            bench(dx, a.steps, a.warmup, a.threads, a.profile, a.set)
 
 
 if __name__ == "__main__":

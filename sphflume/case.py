@@ -93,7 +93,7 @@ class Pressure:
     solver: str = F("amg-cg", "PPE solver", choices=("amg-cg", "direct"))
     tol: float = F(1e-6, "relative residual the PPE is solved to", "-", lo=1e-14, hi=1e-2)
     maxiter: int = F(500, "largest number of CG iterations", "-", lo=1, hi=100000)
-    rebuild_every: int = F(50, "steps between AMG hierarchy rebuilds", "-", lo=1, hi=100000)
+    rebuild_every: int = F(1, "steps between AMG hierarchy rebuilds", "-", lo=1, hi=100000)
     source: str = F("mixed", "PPE source: 'density' (the paper's eq. 12, rho* at r*), "
                     "'divergence' (div u*/dt) or 'mixed' (div u*/dt + alpha density term, "
                     "Asai et al. 2012)", choices=("density", "divergence", "mixed"))

@@ -130,6 +130,8 @@ def build(case):
     surf = bed_height(poly, 0.0) + depth
     wet = (parts.kind == FLUID) | (parts.kind == OUTFLOW) | (parts.kind == WALL)
     parts.p[:] = np.where(wet, np.maximum(case.fluid.rho0 * g * (surf - parts.pos[:, 1]), 0.0), 0.0)
+    span = x_hi - x_lo
+    parts.park = (x_lo, ymin - 3 * h, 3 * h, max(int(span / (3 * h)), 1))
     info = dict(depth=depth, n_rows=n_rows, x_out=None if tank else L, poly=poly, piston=piston,
                 x_min=x_lo, x_max=x_hi, surface=surf)
     return parts, info

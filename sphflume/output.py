@@ -37,16 +37,17 @@ def write_json(path, data):
 def write_vtu(path, parts, extra=None):
     """Particles as VTK vertex cells with velocity, pressure, density, kind, id."""
     import meshio
-    n = parts.n
+    a = parts.active()
+    n = int(a.sum())
     pts = np.zeros((n, 3))
-    pts[:, :2] = parts.pos
+    pts[:, :2] = parts.pos[a]
     vel = np.zeros((n, 3))
-    vel[:, :2] = parts.vel
-    data = {"velocity": vel, "pressure": parts.p.astype(float), "density": parts.rho.astype(float),
-            "kind": parts.kind.astype(np.int32), "id": parts.pid.astype(np.int64),
-            "speed": np.hypot(parts.vel[:, 0], parts.vel[:, 1])}
+    vel[:, :2] = parts.vel[a]
+    data = {"velocity": vel, "pressure": parts.p[a].astype(float),
+            "density": parts.rho[a].astype(float), "kind": parts.kind[a].astype(np.int32),
+            "id": parts.pid[a].astype(np.int64), "speed": np.hypot(vel[:, 0], vel[:, 1])}
     for k, v in (extra or {}).items():
-        data[k] = np.asarray(v)
+        data[k] = np.asarray(v)[a]
     mesh = meshio.Mesh(pts, [("vertex", np.arange(n).reshape(-1, 1))], point_data=data)
     atomic_write(path, lambda p: meshio.write(p, mesh, file_format="vtu", binary=True), ".vtu")
 
@@ -61,8 +62,10 @@ def write_pvd(path, entries):
 def write_npz(path, parts, t, step):
     def w(p):
         with open(p, "wb") as fh:
-            np.savez_compressed(fh, pos=parts.pos, vel=parts.vel, p=parts.p, rho=parts.rho,
-                                kind=parts.kind, id=parts.pid, t=t, step=step,
+            a = parts.active()
+            np.savez_compressed(fh, pos=parts.pos[a], vel=parts.vel[a], p=parts.p[a],
+                                rho=parts.rho[a], kind=parts.kind[a], id=parts.pid[a], t=t,
+                                step=step,
                                 kind_names=np.array([KIND_NAMES[k] for k in sorted(KIND_NAMES)]))
     atomic_write(path, w, ".npz")
 
@@ -98,12 +101,14 @@ def plot_particles(path, parts, title):
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    x, y = parts.pos[:, 0], parts.pos[:, 1]
+    act = parts.active()
+    x, y = parts.pos[act, 0], parts.pos[act, 1]
     span = max(x.max() - x.min(), 1e-9) / max(y.max() - y.min(), 1e-9)
     fig, ax = plt.subplots(figsize=(min(4 + 2.5 * span, 24), 4))
-    b = np.arange(parts.n) < parts.n_boundary
+    b = (np.arange(parts.n) < parts.n_boundary)[act]
+    speed = np.hypot(*parts.vel[act].T)
     ax.scatter(x[b], y[b], s=1, c="0.6", lw=0)
-    sc = ax.scatter(x[~b], y[~b], s=2, c=np.hypot(*parts.vel[~b].T), cmap="viridis", lw=0)
+    sc = ax.scatter(x[~b], y[~b], s=2, c=speed[~b], cmap="viridis", lw=0)
     fig.colorbar(sc, ax=ax, label="speed (m/s)", fraction=0.03)
     ax.set_aspect("equal")
     ax.set_title(title, fontsize=9)

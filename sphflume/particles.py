@@ -10,9 +10,10 @@ DUMMY = 2  # two layers behind the wall; pressure from its wall partner, never s
 INFLOW_WALL = 3  # front column of the inflow piston, PPE solved
 INFLOW_DUMMY = 4  # two columns behind it; pressure copied from the same row
 OUTFLOW = 5  # past x_out: prescribed velocity and pressure (Dirichlet)
+PARKED = 6  # a free slot: deleted particle waiting to be reused (not written out)
 
 KIND_NAMES = {FLUID: "fluid", WALL: "wall", DUMMY: "dummy", INFLOW_WALL: "inflow_wall",
-              INFLOW_DUMMY: "inflow_dummy", OUTFLOW: "outflow"}
+              INFLOW_DUMMY: "inflow_dummy", OUTFLOW: "outflow", PARKED: "parked"}
 
 
 @dataclass
@@ -22,6 +23,11 @@ class Particles:
 
     partner[i] is, for a DUMMY / INFLOW_DUMMY, the index of the wall particle whose
     pressure it takes; -1 otherwise.
+
+    Deleted particles are PARKED, not removed: their slots are reused by the next
+    particles created, so that indices (and with them the PPE matrix ordering and its
+    AMG hierarchy) stay put while the flume feeds and drains. Parked particles wait
+    on a line of spots 3h apart below the domain, out of reach of every other particle.
     """
 
     pos: np.ndarray  # (N, 2) m
@@ -33,7 +39,8 @@ class Particles:
     partner: np.ndarray  # (N,) int64
     n_boundary: int = 0  # particles [0, n_boundary) are bed and piston
     next_id: int = 0
-    extra: dict = field(default_factory=dict)
+    park: tuple = (0.0, -1e3, 1.0, 1)  # x0, y, spacing, number of spots
+    _spot: int = 0
 
     @property
     def n(self):
@@ -43,23 +50,44 @@ class Particles:
         return int(np.count_nonzero(self.kind == kind))
 
     def append(self, pos, vel, kind, p=None, rho0=1000.0):
-        """Append particles at the end (fluid section); returns their indices."""
+        """Add particles, reusing parked slots first; returns their indices."""
         k = pos.shape[0]
-        i0 = self.n
-        self.pos = np.concatenate([self.pos, pos])
-        self.vel = np.concatenate([self.vel, vel])
-        self.p = np.concatenate([self.p, np.zeros(k) if p is None else p])
-        self.rho = np.concatenate([self.rho, np.full(k, rho0)])
-        self.kind = np.concatenate([self.kind, np.full(k, kind, np.int8)])
-        self.pid = np.concatenate([self.pid, np.arange(self.next_id, self.next_id + k)])
-        self.partner = np.concatenate([self.partner, np.full(k, -1, np.int64)])
+        free = np.flatnonzero(self.kind == PARKED)[:k]
+        extra = k - free.size
+        if extra > 0:
+            i0 = self.n
+            self.pos = np.concatenate([self.pos, np.zeros((extra, 2))])
+            self.vel = np.concatenate([self.vel, np.zeros((extra, 2))])
+            self.p = np.concatenate([self.p, np.zeros(extra)])
+            self.rho = np.concatenate([self.rho, np.zeros(extra)])
+            self.kind = np.concatenate([self.kind, np.zeros(extra, np.int8)])
+            self.pid = np.concatenate([self.pid, np.zeros(extra, np.int64)])
+            self.partner = np.concatenate([self.partner, np.full(extra, -1, np.int64)])
+            free = np.concatenate([free, np.arange(i0, i0 + extra)])
+        self.pos[free] = pos
+        self.vel[free] = vel
+        self.p[free] = 0.0 if p is None else p
+        self.rho[free] = rho0
+        self.kind[free] = kind
+        self.pid[free] = np.arange(self.next_id, self.next_id + k)
         self.next_id += k
-        return np.arange(i0, i0 + k)
+        return free
 
     def remove(self, mask):
-        """Drop the particles where mask is True (never boundary particles)."""
+        """Delete the particles where mask is True (never boundary particles): park them."""
         if mask[: self.n_boundary].any():
             raise ValueError("boundary particles cannot be removed")
-        keep = ~mask
-        for name in ("pos", "vel", "p", "rho", "kind", "pid", "partner"):
-            setattr(self, name, getattr(self, name)[keep])
+        idx = np.flatnonzero(mask)
+        x0, y, dx, nspot = self.park
+        spots = (self._spot + np.arange(idx.size)) % nspot
+        self._spot = int((self._spot + idx.size) % nspot)
+        self.pos[idx, 0] = x0 + spots * dx
+        self.pos[idx, 1] = y
+        self.vel[idx] = 0.0
+        self.p[idx] = 0.0
+        self.kind[idx] = PARKED
+        self.pid[idx] = -1
+
+    def active(self):
+        """Mask of the particles that exist (not parked)."""
+        return self.kind != PARKED

@@ -156,7 +156,7 @@ class PressureSolver:
                 b = np.concatenate([b, np.zeros(pad)])
                 x0 = None if x0 is None else np.concatenate([x0, np.zeros(pad)])
             stale = self._ml is None or self._age >= self.rebuild_every
-            if stale or (self._iters_at_build and self.last_iterations > 2 * self._iters_at_build + 4):
+            if stale or (self._iters_at_build and self.last_iterations > 1.5 * self._iters_at_build + 2):
                 self._build(A)
                 stale = True
             self._age += 1

@@ -105,11 +105,11 @@ def run(case, out_dir=None, quiet=False, progress=True):
                     snapshot()
                 next_out += case.output.interval
             dt = sim.step()
-            particle_steps += sim.parts.n
+            particle_steps += sim.n_active
             sampler.maybe_sample(sim)
             if bar is not None and (sim.step_no % 10 == 0):
                 bar.n = min(sim.t, case.run.t_end)
-                bar.set_postfix_str(f"dt={dt:.2e} N={sim.parts.n} ppe={sim.ppe.last_iterations}",
+                bar.set_postfix_str(f"dt={dt:.2e} N={sim.n_active} ppe={sim.ppe.last_iterations}",
                                     refresh=True)
     except KeyboardInterrupt:
         status, reason = "interrupted", "Ctrl-C"
@@ -136,7 +136,7 @@ def run(case, out_dir=None, quiet=False, progress=True):
 def _finish(case, sim, sampler, out, wall, particle_steps):
     P = sim.parts
     s = dict(
-        particles_total=int(P.n), particles_fluid=int(np.count_nonzero(P.kind == FLUID)),
+        particles_total=int(P.active().sum()), particles_fluid=int(np.count_nonzero(P.kind == FLUID)),
         particles_boundary=int(P.n_boundary), steps=int(sim.step_no), t_end_s=float(sim.t),
         wall_time_s=round(wall, 3),
         particle_steps_per_s=round(particle_steps / wall, 1) if wall > 0 else None,

@@ -18,7 +18,7 @@ from .boundaries import Outflow, Piston
 from .geometry import build
 from .kernel import w
 from .neighbours import at_positions, find_neighbours
-from .particles import DUMMY, FLUID, INFLOW_DUMMY, OUTFLOW, WALL
+from .particles import FLUID, OUTFLOW, PARKED
 from .pressure import DIRICHLET, EXCLUDED, UNKNOWN, PressureSolver, assemble
 
 
@@ -48,6 +48,10 @@ class Simulation:
         self.n_fluid0 = self.fluid_count()
 
     # ------------------------------------------------------------------
+    @property
+    def n_active(self):
+        return int(np.count_nonzero(self.parts.kind != PARKED))
+
     def fluid_count(self):
         k = self.parts.kind
         return int(np.count_nonzero((k == FLUID) | (k == OUTFLOW)))
@@ -95,6 +99,13 @@ class Simulation:
         # wall at the water line sits at rho ~ 0.956 rho0 and must not flicker
         surf = np.where(kind == FLUID, surf, rho < 0.9 * rho0) & solved
         self.surface = surf
+        # dry walls (and their dummies) stand in air: they take no part in the pressure
+        # operators, or a surface particle beside them would feel their pressure jump
+        dry = surf & (kind != FLUID)
+        dry[P.partner >= 0] |= dry[P.partner[P.partner >= 0]]
+        if dry.any():
+            vol = np.where(dry, 0.0, vol)
+            _, L, normal = op.geometry(*args, nb.fij, vol)
 
         # 2. predictor
         mode = 1 if c.bed.wall_velocity == "extrapolated" else 0
@@ -111,7 +122,7 @@ class Simulation:
         # 3. PPE
         role = np.full(P.n, EXCLUDED, np.int8)
         role[solved & ~surf] = UNKNOWN
-        role[(solved & surf) | (kind == OUTFLOW)] = DIRICHLET
+        role[(solved & surf & ~dry) | (kind == OUTFLOW)] = DIRICHLET
         pval = np.where(kind == OUTFLOW, P.p, self.surface_pressure(normal))
         if ph is not None:
             pval = pval - ph
@@ -136,6 +147,7 @@ class Simulation:
         p = op.boundary_pressure(p, kind, P.partner, P.pos, rho0, self.gx,
                                  self.gy if ph is None else 0.0)
         P.p = p if ph is None else p + ph
+        P.p[dry] = 0.0  # air
 
         # 4. corrector, on the solved part only (P_h is already in the predictor)
         if pc.gradient == "symmetric":
