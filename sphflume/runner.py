@@ -42,15 +42,18 @@ class ProfileSampler:
         self.n = 0
         self.last = None  # last instantaneous profile (for steadiness)
 
-    def maybe_sample(self, sim, force=False):
-        if sim.t + 1e-12 < self.next_t and not force:
-            return
+    def profile(self, sim):
+        """Instantaneous (u, v, p) at the sample points."""
         P = sim.parts
         f = (P.kind == FLUID) | (P.kind == OUTFLOW)
         vol = sim.m / P.rho[f]
         vals = np.column_stack([P.vel[f], P.p[f]])
-        res = analysis.interpolate(P.pos[f], vol, vals, self.points, sim.h, "mls")
-        self.last = res
+        return analysis.interpolate(P.pos[f], vol, vals, self.points, sim.h, "mls")
+
+    def maybe_sample(self, sim, force=False):
+        if sim.t + 1e-12 < self.next_t and not force:
+            return
+        res = self.last = self.profile(sim)
         if sim.t + 1e-12 >= self.t_start:
             ok = np.isfinite(res[:, 0])
             self.sum[ok] += res[ok, :2]
@@ -89,8 +92,23 @@ def run(case, out_dir=None, quiet=False, progress=True):
                    bar_format="{l_bar}{bar}| {n:.3f}/{total:.3f} s [{elapsed}<{remaining}] {postfix}")
     status, reason = "finished", None
 
+    history = []
+
+    def record():
+        """One line of history.csv: the instantaneous profile against the reference."""
+        res = sampler.profile(sim)
+        row = dict(t=sim.t, step=sim.step_no, particles=sim.n_active, dt=sim.dt or 0.0,
+                   u_bed=res[0, 0], u_top=res[-1, 0])
+        if case.flume.type == "channel":
+            ref = analysis.laminar_profile(sampler.y, sim.info["depth"], case.u_max)
+            row["l2_error"] = analysis.profile_errors(res[:, 0], ref)[0]
+        history.append(row)
+        output.write_text(out / "history.csv", ",".join(history[0]) + "\n" + "".join(
+            ",".join(f"{v:.6g}" for v in r.values()) + "\n" for r in history))
+
     def snapshot():
         nonlocal n_out
+        record()
         name = f"step_{n_out:05d}.vtu"
         output.write_vtu(out / "vtu" / name, sim.parts)
         output.write_npz(out / "snapshots" / f"step_{n_out:05d}.npz", sim.parts, sim.t, sim.step_no)
