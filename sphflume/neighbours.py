@@ -48,35 +48,15 @@ def _cells(x, y, cell, xmin, ymin, nx, ny):
 
 
 @njit(cache=True, parallel=True)
-def _count(x, y, cid, order, start, nx, ny, r2max):
+def _pairs(x, y, cid, order, start, nx, ny, r2max, h, fill, indptr, jj, rx, ry, rr, wij, fij):
+    """Visit the pairs within 2h through the 3x3 neighbouring cells: count them per
+    particle (fill = False, returned) or write them from indptr (fill = True)."""
     n = x.shape[0]
     cnt = np.zeros(n, np.int64)
     for a in prange(n):
         cx = cid[a] % nx
         cy = cid[a] // nx
-        k = 0
-        for oy in range(max(cy - 1, 0), min(cy + 2, ny)):
-            for ox in range(max(cx - 1, 0), min(cx + 2, nx)):
-                c = ox + nx * oy
-                for s in range(start[c], start[c + 1]):
-                    b = order[s]
-                    if b == a:
-                        continue
-                    dx = x[a] - x[b]
-                    dy = y[a] - y[b]
-                    if dx * dx + dy * dy < r2max:
-                        k += 1
-        cnt[a] = k
-    return cnt
-
-
-@njit(cache=True, parallel=True)
-def _fill(x, y, cid, order, start, nx, ny, r2max, h, indptr, jj, rx, ry, rr, wij, fij):
-    n = x.shape[0]
-    for a in prange(n):
-        cx = cid[a] % nx
-        cy = cid[a] // nx
-        k = indptr[a]
+        k = indptr[a] if fill else 0
         for oy in range(max(cy - 1, 0), min(cy + 2, ny)):
             for ox in range(max(cx - 1, 0), min(cx + 2, nx)):
                 c = ox + nx * oy
@@ -87,7 +67,9 @@ def _fill(x, y, cid, order, start, nx, ny, r2max, h, indptr, jj, rx, ry, rr, wij
                     dx = x[a] - x[b]
                     dy = y[a] - y[b]
                     d2 = dx * dx + dy * dy
-                    if d2 < r2max:
+                    if d2 >= r2max:
+                        continue
+                    if fill:
                         r = np.sqrt(d2)
                         jj[k] = b
                         rx[k] = dx
@@ -95,7 +77,9 @@ def _fill(x, y, cid, order, start, nx, ny, r2max, h, indptr, jj, rx, ry, rr, wij
                         rr[k] = r
                         wij[k] = w(r, h)
                         fij[k] = dw(r, h) / r if r > 0.0 else 0.0
-                        k += 1
+                    k += 1
+        cnt[a] = k
+    return cnt
 
 
 def find_neighbours(pos, h):
@@ -108,7 +92,9 @@ def find_neighbours(pos, h):
     ny = max(int((y.max() - ymin) / cell) + 1, 1)
     cid, order, start = _cells(x, y, cell, xmin, ymin, nx, ny)
     r2max = cell * cell
-    cnt = _count(x, y, cid, order, start, nx, ny, r2max)
+    e0, e1 = np.empty(0, np.int32), np.empty(0)
+    cnt = _pairs(x, y, cid, order, start, nx, ny, r2max, h, False, np.zeros(1, np.int64),
+                 e0, e1, e1, e1, e1, e1)
     indptr = np.zeros(x.shape[0] + 1, np.int64)
     np.cumsum(cnt, out=indptr[1:])
     m = int(indptr[-1])
@@ -118,7 +104,7 @@ def find_neighbours(pos, h):
     rr = np.empty(m)
     wij = np.empty(m)
     fij = np.empty(m)
-    _fill(x, y, cid, order, start, nx, ny, r2max, h, indptr, jj, rx, ry, rr, wij, fij)
+    _pairs(x, y, cid, order, start, nx, ny, r2max, h, True, indptr, jj, rx, ry, rr, wij, fij)
     return Neighbours(indptr, jj, rx, ry, rr, wij, fij)
 
 

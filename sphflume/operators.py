@@ -125,46 +125,11 @@ def predictor_acceleration(indptr, jj, rx, ry, r, fij, m, rho, vel_b, kind, nu, 
     return acc
 
 
-@njit(cache=True, parallel=True)
 def divergence(indptr, jj, rx, ry, fij, vol, L, vel):
-    """Velocity divergence, the corrected difference form
-    tr(L_a sum_b V_b (u_b - u_a) (x) grad_a W_ab): exact for linear fields, unlike
-    eq. (16) whose zeroth-order error grows with |u|."""
-    n = indptr.shape[0] - 1
-    out = np.empty(n)
-    for a in prange(n):
-        s00 = 0.0
-        s01 = 0.0
-        s10 = 0.0
-        s11 = 0.0
-        for k in range(indptr[a], indptr[a + 1]):
-            b = jj[k]
-            du = vol[b] * (vel[b, 0] - vel[a, 0]) * fij[k]
-            dv = vol[b] * (vel[b, 1] - vel[a, 1]) * fij[k]
-            s00 += du * rx[k]
-            s01 += du * ry[k]
-            s10 += dv * rx[k]
-            s11 += dv * ry[k]
-        # du/dx = L0 s00 + L1 s01, dv/dy = L2 s10 + L3 s11
-        out[a] = L[a, 0] * s00 + L[a, 1] * s01 + L[a, 2] * s10 + L[a, 3] * s11
-    return out
-
-
-@njit(cache=True, parallel=True)
-def divergence_symmetric(indptr, jj, rx, ry, fij, m, rho, vel):
-    """Velocity divergence eq. (16), rho_a sum_b m_b (u_a/rho_a^2 + u_b/rho_b^2) . grad W."""
-    n = indptr.shape[0] - 1
-    out = np.empty(n)
-    for a in prange(n):
-        s = 0.0
-        ia = 1.0 / (rho[a] * rho[a])
-        for k in range(indptr[a], indptr[a + 1]):
-            b = jj[k]
-            ib = 1.0 / (rho[b] * rho[b])
-            s += m * fij[k] * ((vel[a, 0] * ia + vel[b, 0] * ib) * rx[k]
-                               + (vel[a, 1] * ia + vel[b, 1] * ib) * ry[k])
-        out[a] = rho[a] * s
-    return out
+    """Velocity divergence, the trace of the corrected velocity gradient: exact for
+    linear fields, unlike eq. (16) whose zeroth-order error grows with |u|."""
+    G = velocity_gradient(indptr, jj, rx, ry, fij, vol, L, vel)
+    return G[:, 0] + G[:, 3]
 
 
 @njit(cache=True, parallel=True)
@@ -292,10 +257,7 @@ def boundary_pressure(p, kind, partner, pos, rho0, gx, gy):
     for a in prange(p.shape[0]):
         if kind[a] == DUMMY or kind[a] == INFLOW_DUMMY:
             b = partner[a]
-            if out[b] > 0.0 or p[b] > 0.0:
-                out[a] = p[b] + rho0 * (gx * (pos[a, 0] - pos[b, 0]) + gy * (pos[a, 1] - pos[b, 1]))
-            else:
-                out[a] = 0.0
+            out[a] = p[b] + rho0 * (gx * (pos[a, 0] - pos[b, 0]) + gy * (pos[a, 1] - pos[b, 1]))
     return out
 
 
