@@ -131,6 +131,7 @@ class PressureSolver:
         t0 = time.perf_counter()
         self._ml = pyamg.smoothed_aggregation_solver(A, symmetry="symmetric", max_coarse=500)
         self._M = self._ml.aspreconditioner(cycle="V")
+        self._n = A.shape[0]
         self._age = 0
         self.rebuilds += 1
         self.setup_seconds += time.perf_counter() - t0
@@ -144,17 +145,10 @@ class PressureSolver:
             x = spla.spsolve(A.tocsc(), b)
             its = 1
         else:
-            n = A.shape[0]
-            # pad to a fixed capacity with identity rows, so that the hierarchy survives
-            # the few particles created or deleted each step (its size must not change)
-            if self._ml is None or n > self._n or n < self._n - 2048:
-                self._n = (n // 1024 + 1) * 1024
+            # the hierarchy fits one system size (deleted particles are parked and their
+            # slots reused, so the size changes only when the flume holds more particles)
+            if self._ml is not None and A.shape[0] != self._n:
                 self._ml = None
-            pad = self._n - n
-            if pad:
-                A = sp.block_diag((A, sp.identity(pad, format="csr")), format="csr")
-                b = np.concatenate([b, np.zeros(pad)])
-                x0 = None if x0 is None else np.concatenate([x0, np.zeros(pad)])
             stale = self._ml is None or self._age >= self.rebuild_every
             if stale or (self._iters_at_build and self.last_iterations > 1.5 * self._iters_at_build + 2):
                 self._build(A)
@@ -166,12 +160,14 @@ class PressureSolver:
                 nonlocal its
                 its += 1
 
+            # warm start only when it helps: the dynamic pressure P' of a split solve
+            # changes a lot from step to step (measured |b - A x0| = 2 |b|)
+            if x0 is not None and np.linalg.norm(b - A @ x0) >= bnorm:
+                x0 = None
             x, info = spla.cg(A, b, x0=x0, rtol=self.tol, atol=0.0, maxiter=self.maxiter,
                               M=self._M, callback=count)
             if stale:
                 self._iters_at_build = max(its, 1)
-            if pad:
-                A, b, x = A[:n, :n], b[:n], x[:n]
         res = float(np.linalg.norm(b - A @ x) / bnorm)
         self.last_iterations, self.last_residual = its, res
         self.total_iterations += its
