@@ -121,6 +121,8 @@ def run(case, out_dir=None, quiet=False, progress=True):
             if sim.t + 1e-12 >= next_out:
                 if case.output.vtu:
                     snapshot()
+                else:
+                    record()
                 next_out += case.output.interval
             dt = sim.step()
             particle_steps += sim.n_active
