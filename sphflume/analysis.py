@@ -84,3 +84,12 @@ def profile_points(x, depth, dx, bed=0.0):
     n = max(int(round(depth / dx)), 1)
     y = (np.arange(n) + 0.5) * dx
     return np.column_stack([np.full(n, x), bed + y]), y
+
+
+def grid_points(x0, x1, y0, y1, spacing):
+    """Cell-centred points of a regular grid (for Fig. 3-style field maps); returns
+    (points (M, 2), shape (ny, nx)) so that values.reshape(shape) is an image."""
+    xs = np.arange(x0 + spacing / 2, x1, spacing)
+    ys = np.arange(y0 + spacing / 2, y1, spacing)
+    X, Y = np.meshgrid(xs, ys)
+    return np.column_stack([X.ravel(), Y.ravel()]), X.shape
