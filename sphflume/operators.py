@@ -25,7 +25,6 @@ def geometry(indptr, jj, rx, ry, fij, vol):
     L = np.empty((n, 4))
     nrm = np.zeros((n, 2))
     for a in prange(n):
-        dr = 0.0
         m00 = 0.0
         m01 = 0.0
         m11 = 0.0

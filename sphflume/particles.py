@@ -1,6 +1,6 @@
 """Particle kinds and the one state container of a run."""
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 

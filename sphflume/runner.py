@@ -2,10 +2,6 @@
 time-averaged profile, and the summary. Ctrl-C stops cleanly after writing what
 the run has."""
 
-import dataclasses
-import json
-import math
-import os
 import sys
 import time
 from pathlib import Path
@@ -14,7 +10,7 @@ import numpy as np
 import tomli_w
 
 from . import analysis, output
-from .particles import FLUID, OUTFLOW, WALL
+from .particles import FLUID, OUTFLOW
 from .solver import Simulation
 
 

@@ -2,7 +2,6 @@ import numpy as np
 import pytest
 
 from sphflume import operators as op
-from sphflume.neighbours import find_neighbours
 from sphflume.pressure import DIRICHLET, UNKNOWN, assemble
 
 from conftest import Cloud
