@@ -70,6 +70,9 @@ class Flow:
                    "sane start, FLUME-NOTES) or 'rest' (still water, piston ramped over ramp_time)",
                    choices=("plug", "rest"))
     ramp_time: float = F(1.0, "piston ramp from rest to U_feed when start = 'rest'", "s", lo=0.0)
+    jitter: float = F(0.0, "random displacement of the initial fluid particles, as a fraction "
+                      "of dx (a robustness test: the run must settle); fixed seed", "dx", lo=0.0,
+                      hi=0.3)
 
 
 @dataclass(frozen=True)
@@ -82,10 +85,12 @@ class Numerics:
     dt_max: float = F(2e-3, "largest adaptive step", "s", lo=0.0, lo_open=True)
     dt_min: float = F(1e-7, "an adaptive step below this is a failure", "s", lo=0.0, lo_open=True)
     xsph: float = F(0.2, "XSPH coefficient (Monaghan 1992); 0 switches it off", "-", lo=0.0, hi=1.0)
-    shifting: float = F(0.1, "Fickian particle shifting coefficient A (with a Taylor velocity "
+    shifting: float = F(2.0, "Fickian particle shifting coefficient A (with a Taylor velocity "
                         "correction); 0 switches it off", "-", lo=0.0, hi=50.0)
-    shifting_model: str = F("lind", "'lind': D = A h^2 per step (Lind et al. 2012); 'skillen': "
-                            "D = A h |u| dt (Skillen et al. 2013)", choices=("lind", "skillen"))
+    shifting_model: str = F("skillen", "'skillen': D = A h |u| dt (Skillen et al. 2013), vanishes "
+                            "at rest; 'lind': D = A h^2 per step (Lind et al. 2012), stronger, but "
+                            "it stirs still water (2% of sqrt(gH) measured at A = 0.1)",
+                            choices=("lind", "skillen"))
 
 
 @dataclass(frozen=True)

@@ -86,6 +86,9 @@ def build(case):
     fl = cand[~solid & (dist > 0.45 * dx) & (cand[:, 1] < depth + 1e-9 + bed_height(poly, 0.0))]
     if not tank:
         fl = fl[(fl[:, 0] > 0) & (fl[:, 0] < L + buffer)]
+    if case.flow.jitter > 0:
+        rng = np.random.default_rng(12345)
+        fl = fl + rng.uniform(-1, 1, fl.shape) * case.flow.jitter * dx
 
     pos = [bpos]
     kind = [bkind]

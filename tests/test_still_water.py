@@ -22,9 +22,9 @@ def tank(tmp_path_factory):
 def test_still_water_is_hydrostatic_after_2s(tank):
     s, out = tank
     assert s["status"] == "finished" and s["t_end_s"] == pytest.approx(2.0)
-    # bottom pressure within 2% of rho0 g H (measured 0.4% low)
+    # bottom pressure within 2% of rho0 g H (measured 0.02% low)
     assert abs(s["bottom_pressure_ratio"] - 1) < 0.02
-    # mean pressure profile over the last second against rho0 g (H - y): measured 0.4%
+    # mean pressure profile over the last second against rho0 g (H - y): measured 0.03%
     assert s["pressure_profile_l2_error"] < 0.02
     data = np.genfromtxt(out / "profile.csv", delimiter=",", names=True)
     assert np.all(np.diff(data["p"]) < 0)  # pressure falls monotonically upward
@@ -32,12 +32,23 @@ def test_still_water_is_hydrostatic_after_2s(tank):
 
 def test_still_water_stays_at_rest(tank):
     s, _ = tank
-    # the bulk stays at rest: rms speed measured 0.5% of sqrt(g H)
+    # from the lattice: measured max 0.04% and rms 0.005% of sqrt(g H) after 2 s
+    assert s["speed_max_over_sqrt_gH"] < 0.01
+    assert s["speed_rms_over_sqrt_gH"] < 0.001
+
+
+def test_perturbed_still_water_settles(tmp_path):
+    """Start 10% of dx off the lattice: the tank must stay hydrostatic and bounded (the
+    perturbation leaves small surface waves: measured max 2.4-3.4%, rms 0.3-0.4% of
+    sqrt(g H) over 2-3 s, with no growth)."""
+    c = C.load(ROOT / "cases" / "still-water.toml",
+               ["numerics.dx=0.01", "output.vtu=false", "flow.jitter=0.1"])
+    s = run(c, tmp_path, quiet=True)
+    assert s["status"] == "finished"
+    assert abs(s["bottom_pressure_ratio"] - 1) < 0.02
+    assert s["pressure_profile_l2_error"] < 0.02
     assert s["speed_rms_over_sqrt_gH"] < 0.01
-    # the issue asks max speed < 1% of sqrt(g H); measured 4.5%, always at the particle in
-    # the corner where the surface meets a side wall (see README, known limitations).
-    # This guards that measurement against regression, it does not meet the target.
-    assert s["speed_max_over_sqrt_gH"] < 0.06
+    assert s["speed_max_over_sqrt_gH"] < 0.05
 
 
 def test_still_water_output_files(tank):
