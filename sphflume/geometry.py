@@ -136,5 +136,5 @@ def build(case):
     span = x_hi - x_lo
     parts.park = (x_lo, ymin - 3 * h, 3 * h, max(int(span / (3 * h)), 1))
     info = dict(depth=depth, n_rows=n_rows, x_out=None if tank else L, poly=poly, piston=piston,
-                x_min=x_lo, x_max=x_hi, surface=surf)
+                x_min=x_lo, x_max=x_hi, y_min=ymin, surface=surf)
     return parts, info

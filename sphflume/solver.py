@@ -46,6 +46,7 @@ class Simulation:
         self.w_dx = w(self.dx, self.h)
         self.surface = np.zeros(self.parts.n, bool)
         self.n_fluid0 = self.fluid_count()
+        self.lost = 0
 
     # ------------------------------------------------------------------
     @property
@@ -116,7 +117,9 @@ class Simulation:
         ph = None
         if pc.hydrostatic:
             ph = self.hydrostatic_pressure()
-            acc[fluid, 1] -= self.gy  # -grad P_h / rho0 = (0, |g_y|), exactly
+            # -grad P_h / rho0 by the corrected gradient: (0, |g_y|) to round-off inside the
+            # fluid, but zero for a particle thrown clear of it (which must fall)
+            acc[fluid] -= op.gradient_corrected(*args, nb.fij, vol, L, ph)[fluid] / rho0
         ustar = P.vel + dt * acc
 
         # 3. PPE
@@ -177,10 +180,26 @@ class Simulation:
         if self.piston is not None:
             self.piston.advance(P, self.t, dt)
             self.outflow.update(P, self.piston.discharge(self.t + dt))
+        self._remove_escaped()
         self.t += dt
         self.step_no += 1
         self._health()
         return dt
+
+    def _remove_escaped(self):
+        """Fluid thrown out of the computational box (over a wall, past the bed's end)
+        is removed and counted as lost, so that it cannot stretch the cell grid."""
+        P, info = self.parts, self.info
+        k = P.kind
+        x, y = P.pos[:, 0], P.pos[:, 1]
+        top = info["surface"] + self.case.flume.height
+        out = ((k == FLUID) | (k == OUTFLOW)) & (
+            (x < info["x_min"] - 2 * self.h) | (x > info["x_max"] + 2 * self.h)
+            | (y > top) | (y < info["y_min"] - 2 * self.h))
+        n = int(out.sum())
+        if n:
+            P.remove(out)
+            self.lost += n
 
     @staticmethod
     def _near_surface(nb, surf):
@@ -217,7 +236,7 @@ class Simulation:
         deleted = self.outflow.deleted if self.outflow else 0
         now = self.fluid_count()
         return dict(particles_initial=self.n_fluid0, particles_created=created,
-                    particles_deleted=deleted, particles_now=now,
-                    particle_balance=self.n_fluid0 + created - deleted - now,
+                    particles_deleted=deleted, particles_lost=self.lost, particles_now=now,
+                    particle_balance=self.n_fluid0 + created - deleted - self.lost - now,
                     mass_in_kg_per_m=created * self.m, mass_out_kg_per_m=deleted * self.m,
                     mass_change_kg_per_m=(now - self.n_fluid0) * self.m)

@@ -25,7 +25,8 @@ def test_flume_runs_and_accounts_for_every_particle(flume):
     assert s["particles_created"] > 0 and s["particles_deleted"] > 0
     # fed - removed = change in the domain, to the particle
     assert s["particle_balance"] == 0
-    assert s["particles_initial"] + s["particles_created"] - s["particles_deleted"] == s["particles_now"]
+    assert (s["particles_initial"] + s["particles_created"] - s["particles_deleted"]
+            - s["particles_lost"] == s["particles_now"])
     assert s["mass_in_kg_per_m"] - s["mass_out_kg_per_m"] == pytest.approx(s["mass_change_kg_per_m"])
 
 

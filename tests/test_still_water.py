@@ -56,3 +56,20 @@ def test_still_water_output_files(tank):
     js = json.loads((out / "summary.json").read_text())
     assert js["status"] == "finished"
     assert (out / "case.toml").is_file() and (out / "particles.png").stat().st_size > 1000
+
+
+def test_a_drop_above_the_tank_falls_freely():
+    """A particle thrown clear of the water feels gravity, not the hydrostatic field
+    the split scheme subtracts inside the fluid."""
+    import numpy as np
+
+    from sphflume.particles import FLUID
+    from sphflume.solver import Simulation
+
+    c = C.load(ROOT / "cases" / "still-water.toml", ["numerics.dx=0.02", "numerics.dt=0.001"])
+    sim = Simulation(c)
+    sim.parts.append(np.array([[0.2, 0.28]]), np.zeros((1, 2)), FLUID)
+    i = sim.parts.n - 1
+    for _ in range(50):
+        sim.step()
+    assert sim.parts.vel[i, 1] == pytest.approx(-9.81 * 0.05, rel=0.02)
