@@ -43,8 +43,10 @@ def geometry(indptr, jj, rx, ry, fij, vol):
             nrm[a, 0] = -cx / gc
             nrm[a, 1] = -cy / gc
         det = m00 * m11 - m01 * m01
-        # a nearly empty kernel gives a singular M: fall back to no correction
-        if det > 0.05 and m00 > 0.1 and m11 > 0.1:
+        # a sparse kernel (a particle sticking out of the surface) gives an ill-conditioned
+        # M whose inverse amplifies noise: fall back to no correction (a flat surface has
+        # det M ~ 0.5, a full kernel 1)
+        if det > 0.25 and m00 > 0.25 and m11 > 0.25:
             L[a, 0] = m11 / det
             L[a, 1] = -m01 / det
             L[a, 2] = -m01 / det

@@ -7,6 +7,12 @@ from sphflume.pressure import DIRICHLET, UNKNOWN, assemble
 from conftest import Cloud
 
 
+def _corrected(c):
+    """Particles where the kernel-gradient correction is applied (L is not the identity
+    fallback) or the kernel is full."""
+    return c.inner | ~np.all(c.L == [1.0, 0.0, 0.0, 1.0], axis=1)
+
+
 def test_neighbour_list_is_symmetric_and_complete():
     c = Cloud(n=12, jitter=0.2)
     nb = c.nb
@@ -28,8 +34,11 @@ def test_corrected_gradient_is_exact_for_linear_fields(jitter):
     c = Cloud(jitter=jitter, seed=1)
     f = 3 * c.pos[:, 0] - 2 * c.pos[:, 1] + 7
     g = op.gradient_corrected(*c.args, c.nb.fij, c.vol, c.L, f)
-    # everywhere, including the truncated kernels at the edges
-    assert np.abs(g - [3, -2]).max() < 1e-9
+    # wherever the correction applies, including the half kernels along the edges; it is
+    # withheld only where det M < 0.25 (the lattice corners)
+    ok = _corrected(c)
+    assert ok.sum() > 0.98 * len(ok)
+    assert np.abs(g[ok] - [3, -2]).max() < 1e-9
 
 
 def test_symmetric_gradient_error_on_a_linear_field():
@@ -45,14 +54,14 @@ def test_corrected_divergence_exact_for_linear_velocity(jittered):
     c = jittered
     u = np.column_stack([2 * c.pos[:, 0] + c.pos[:, 1], 3 * c.pos[:, 1] - c.pos[:, 0]])
     d = op.divergence(*c.args, c.nb.fij, c.vol, c.L, u)
-    assert np.abs(d - 5).max() < 1e-9
+    assert np.abs(d[_corrected(c)] - 5).max() < 1e-9
 
 
 def test_velocity_gradient_exact_for_linear_velocity(jittered):
     c = jittered
     u = np.column_stack([2 * c.pos[:, 0] + c.pos[:, 1], 3 * c.pos[:, 1] - c.pos[:, 0]])
     G = op.velocity_gradient(*c.args, c.nb.fij, c.vol, c.L, u)
-    assert np.abs(G - [2, 1, -1, 3]).max() < 1e-9
+    assert np.abs(G[_corrected(c)] - [2, 1, -1, 3]).max() < 1e-9
 
 
 def _laplacian(c, p):
