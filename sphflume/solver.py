@@ -117,9 +117,12 @@ class Simulation:
         ph = None
         if pc.hydrostatic:
             ph = self.hydrostatic_pressure()
-            # -grad P_h / rho0 by the corrected gradient: (0, |g_y|) to round-off inside the
-            # fluid, but zero for a particle thrown clear of it (which must fall)
-            acc[fluid] -= op.gradient_corrected(*args, nb.fij, vol, L, ph)[fluid] / rho0
+            # -grad P_h / rho0 = (0, |g_y|) carries the fluid; a particle thrown clear of it
+            # loses that support smoothly and falls (kernel fill: 1 inside, 0.94 on a flat
+            # surface, V W(0) = 0.32 alone)
+            fill = self._kernel_fill(nb, np.where(vol > 0, m / rho0, 0.0))
+            support = np.clip((fill - 0.4) / 0.3, 0.0, 1.0)
+            acc[fluid, 1] -= self.gy * support[fluid]
         ustar = P.vel + dt * acc
 
         # 3. PPE
@@ -200,6 +203,12 @@ class Simulation:
         if n:
             P.remove(out)
             self.lost += n
+
+    def _kernel_fill(self, nb, vol):
+        """sum_b V_b W_ab + V_a W(0) with lattice volumes: 1 in a full kernel, 0.94 for a
+        particle of the top row of a flat surface, 0.32 (h = 1.2 dx) for one alone."""
+        c = np.concatenate([[0.0], np.cumsum(vol[nb.j] * nb.wij)])
+        return c[nb.indptr[1:]] - c[nb.indptr[:-1]] + vol * w(0.0, self.h)
 
     @staticmethod
     def _near_surface(nb, surf):
