@@ -116,6 +116,9 @@ class Pressure:
     surface_pressure: str = F("half-spacing", "pressure of free-surface particles: 'zero' (the "
                               "paper) or 'half-spacing', the weight rho0 max(-g.n, 0) dx/2 of the "
                               "half particle of fluid above the centre", choices=("zero", "half-spacing"))
+    wall_dry_density: float = F(0.9, "a wall particle with rho below this ratio of rho0 is dry: "
+                                "it leaves the pressure operators (it stands in air)", "-",
+                                lo=0.0, hi=1.0)
     fs_density: float = F(0.95, "density ratio of the free-surface test", "-", lo=0.5, hi=1.0)
 
 

@@ -98,7 +98,7 @@ class Simulation:
         solved = op.is_solved(kind)
         # a wall particle is dry (Dirichlet) well clear of the fluid rule's threshold: the
         # wall at the water line sits at rho ~ 0.956 rho0 and must not flicker
-        surf = np.where(kind == FLUID, surf, rho < 0.9 * rho0) & solved
+        surf = np.where(kind == FLUID, surf, rho < pc.wall_dry_density * rho0) & solved
         self.surface = surf
         # dry walls (and their dummies) stand in air: they take no part in the pressure
         # operators, or a surface particle beside them would feel their pressure jump
