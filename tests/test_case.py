@@ -67,3 +67,8 @@ def test_cli_bad_input_is_one_line_exit_2(tmp_path):
         assert r.returncode == 2, (args, r.stderr)
         assert "Traceback" not in r.stderr
         assert len(r.stderr.strip().splitlines()) == 1, r.stderr
+
+
+def test_readme_documents_every_field():
+    readme = (ROOT / "README.md").read_text()
+    assert C.field_table() in readme, "README field table is stale: paste `sphflume fields`"
