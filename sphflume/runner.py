@@ -95,7 +95,7 @@ def run(case, out_dir=None, quiet=False, progress=True):
         res = sampler.profile(sim)
         row = dict(t=sim.t, step=sim.step_no, particles=sim.n_active, dt=sim.dt or 0.0,
                    u_bed=res[0, 0], u_top=res[-1, 0])
-        if case.flume.type == "channel":
+        if case.flume.type == "channel" and case.u_max > 0:
             ref = analysis.laminar_profile(sampler.y, sim.info["depth"], case.u_max)
             row["l2_error"] = analysis.profile_errors(res[:, 0], ref)[0]
         history.append(row)
@@ -171,13 +171,15 @@ def _finish(case, sim, sampler, out, wall, particle_steps):
     y = sampler.y
     if case.flume.type == "channel":
         u_ref = analysis.laminar_profile(y, sim.info["depth"], case.u_max)
-        l2, linf = analysis.profile_errors(u, u_ref)
         s.update(profile_section_x_m=case.output.section, profile_samples=sampler.n,
-                 profile_l2_error=round(l2, 5), profile_max_error=round(linf, 5),
                  near_bed_u_m_per_s=float(u[0]), near_bed_u_ref_m_per_s=float(u_ref[0]))
+        title = f"{case.case.name}: x = {case.output.section:.2f} m"
+        if case.u_max > 0:  # eq. (20) needs a positive slope
+            l2, linf = analysis.profile_errors(u, u_ref)
+            s.update(profile_l2_error=round(l2, 5), profile_max_error=round(linf, 5))
+            title += f", L2 = {l2:.3f}"
         output.write_profile_csv(out / "profile.csv", y, u, u_ref)
-        output.plot_profile(out / "profile.png", y, u, u_ref,
-                            f"{case.case.name}: x = {case.output.section:.2f} m, L2 = {l2:.3f}")
+        output.plot_profile(out / "profile.png", y, u, u_ref, title)
     else:
         g = abs(sim.gy)
         p_ref = analysis.hydrostatic(sampler.points[:, 1], sim.info["surface"], case.fluid.rho0, g)
