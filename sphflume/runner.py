@@ -36,7 +36,6 @@ class ProfileSampler:
         self.sum = np.zeros((self.y.size, 2))
         self.sum_p = np.zeros(self.y.size)
         self.n = 0
-        self.last = None  # last instantaneous profile (for steadiness)
 
     def profile(self, sim):
         """Instantaneous (u, v, p) at the sample points."""
@@ -46,10 +45,10 @@ class ProfileSampler:
         vals = np.column_stack([P.vel[f], P.p[f]])
         return analysis.interpolate(P.pos[f], vol, vals, self.points, sim.h, "mls")
 
-    def maybe_sample(self, sim, force=False):
-        if sim.t + 1e-12 < self.next_t and not force:
+    def maybe_sample(self, sim):
+        if sim.t + 1e-12 < self.next_t:
             return
-        res = self.last = self.profile(sim)
+        res = self.profile(sim)
         if sim.t + 1e-12 >= self.t_start:
             ok = np.isfinite(res[:, 0])
             self.sum[ok] += res[ok, :2]

@@ -22,6 +22,12 @@ from .particles import FLUID, OUTFLOW, PARKED
 from .pressure import DIRICHLET, EXCLUDED, UNKNOWN, PressureSolver, assemble
 
 
+def _row_sum(nb, pair_values):
+    """Sum of a per-pair quantity over each particle's neighbours (CSR rows)."""
+    c = np.concatenate([[0.0], np.cumsum(pair_values, dtype=float)])
+    return c[nb.indptr[1:]] - c[nb.indptr[:-1]]
+
+
 class SimulationError(RuntimeError):
     """A numerical failure: names the condition, the step and the time."""
 
@@ -207,14 +213,12 @@ class Simulation:
     def _kernel_fill(self, nb, vol):
         """sum_b V_b W_ab + V_a W(0) with lattice volumes: 1 in a full kernel, 0.94 for a
         particle of the top row of a flat surface, 0.32 (h = 1.2 dx) for one alone."""
-        c = np.concatenate([[0.0], np.cumsum(vol[nb.j] * nb.wij)])
-        return c[nb.indptr[1:]] - c[nb.indptr[:-1]] + vol * w(0.0, self.h)
+        return _row_sum(nb, vol[nb.j] * nb.wij) + vol * w(0.0, self.h)
 
     @staticmethod
     def _near_surface(nb, surf):
         """Particles that are free surface or have a free-surface neighbour."""
-        c = np.concatenate([[0], np.cumsum(surf[nb.j])])
-        return surf | ((c[nb.indptr[1:]] - c[nb.indptr[:-1]]) > 0)
+        return surf | (_row_sum(nb, surf[nb.j]) > 0)
 
     def hydrostatic_pressure(self):
         """P_h = rho0 |g_y| (eta_ref - y): the hydrostatic pressure below the flat
