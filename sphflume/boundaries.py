@@ -2,7 +2,34 @@
 
 import numpy as np
 
+from .case import developed_shape
 from .particles import FLUID, OUTFLOW
+
+
+def row_means(y, yb, dx, values):
+    """Means of each array in `values` over rows of height dx above the bed level yb
+    (row 0 is the first fluid row); an empty row takes the value of the row below
+    (the first non-empty one for the lowest). Returns (row index per sample's bin
+    count, list of per-row means)."""
+    bins = np.floor((y - yb) / dx).astype(int)
+    nbin = max(int(bins.max()), 0) + 1
+    bins = np.clip(bins, 0, nbin - 1)
+    cnt = np.bincount(bins, minlength=nbin).astype(float)
+    ok = cnt > 0
+    idx = np.where(ok, np.arange(nbin), 0)
+    if not ok[0]:
+        idx[0] = int(np.argmax(ok))
+    np.maximum.accumulate(idx, out=idx)
+    out = []
+    for v in values:
+        mean = np.bincount(bins, v, nbin)
+        mean[ok] /= cnt[ok]
+        out.append(mean[idx])
+    return ok, out
+
+
+def row_of(y, yb, dx, nbin):
+    return np.clip(np.floor((y - yb) / dx).astype(int), 0, nbin - 1)
 
 
 class Piston:
@@ -29,6 +56,14 @@ class Piston:
         self.ramp = case.flow.ramp_time if case.flow.start == "rest" else 0.0
         self.rho0 = case.fluid.rho0
         self.created = 0
+        self.buffer = case.inflow.treatment == "buffer"
+        n = self.front.size
+        self.row_index = self.front[:, None] + n * np.arange(3)[None, :]
+        eta = (np.arange(n) + 0.5) / n
+        shape = (developed_shape(eta) if case.flow.inflow_profile == "developed"
+                 else np.ones(n))
+        self.row_shape = shape / shape.mean()  # the discharge stays U_feed d exactly
+        self.yb = np.interp(0.0, info["poly"][:, 0], info["poly"][:, 1])
 
     def velocity(self, t):
         if self.ramp > 0 and t < self.ramp:
@@ -36,19 +71,46 @@ class Piston:
         return self.u_feed
 
     def advance(self, parts, t, dt):
-        """Move the piston over [t, t + dt] and melt its wall column if due."""
+        """Move the piston over [t, t + dt] and melt its front column if due.
+
+        Wall piston: the block moves as one and melts all its water rows at once.
+        Buffer: each row moves at its own inflow velocity and melts on its own."""
         u = self.velocity(t + dt)
-        parts.vel[self.sl, 0] = u
-        parts.vel[self.sl, 1] = 0.0
-        parts.pos[self.sl, 0] += u * dt
-        if parts.pos[self.front[0], 0] > self.x_melt:
-            rows = self.front[self.fluid_rows]
-            new = parts.pos[rows].copy()
-            vel = np.zeros_like(new)
-            vel[:, 0] = u
-            parts.append(new, vel, FLUID, p=parts.p[rows].copy(), rho0=self.rho0)
-            parts.pos[self.sl, 0] -= self.dx
-            self.created += rows.size
+        if not self.buffer:
+            parts.vel[self.sl, 0] = u
+            parts.vel[self.sl, 1] = 0.0
+            parts.pos[self.sl, 0] += u * dt
+            if parts.pos[self.front[0], 0] > self.x_melt:
+                self._melt(parts, self.front[self.fluid_rows], u)
+                parts.pos[self.sl, 0] -= self.dx
+            return
+        ur = u * self.row_shape  # per row
+        idx = self.row_index  # (rows, 3 columns)
+        parts.vel[idx, 0] = ur[:, None]
+        parts.vel[idx, 1] = 0.0
+        parts.pos[idx, 0] += ur[:, None] * dt
+        due = parts.pos[self.front, 0] > self.x_melt
+        if due.any():
+            self._melt(parts, self.front[due], ur[due])
+            parts.pos[idx[due], 0] -= self.dx
+
+    def _melt(self, parts, rows, u):
+        new = parts.pos[rows].copy()
+        vel = np.zeros_like(new)
+        vel[:, 0] = u
+        parts.append(new, vel, FLUID, p=parts.p[rows].copy(), rho0=self.rho0)
+        self.created += rows.size
+
+    def prescribe_pressure(self, parts, p_hydro, h):
+        """Inlet buffer pressure: P_h plus, row by row, the mean P' = P - P_h of the
+        fluid within 2h downstream of the inlet (zero normal gradient of P')."""
+        x, y = parts.pos[:, 0], parts.pos[:, 1]
+        up = (parts.kind == FLUID) & (x < self.x_melt + 2 * h)
+        if not up.any():
+            return
+        _, (pp,) = row_means(y[up], self.yb, self.dx, (parts.p[up] - p_hydro[up],))
+        sl = self.sl
+        parts.p[sl] = p_hydro[sl] + pp[row_of(y[sl], self.yb, self.dx, pp.size)]
 
     def discharge(self, t):
         """Volume discharge per unit width fed by the piston (m^2/s)."""
@@ -96,25 +158,12 @@ class Outflow:
         out = parts.kind == OUTFLOW
         if not up.any() or not out.any():
             return
-        bins_up = np.floor((y[up] - yb) / self.dx).astype(int)
-        nbin = max(bins_up.max(), 0) + 1
-        bins_up = np.clip(bins_up, 0, nbin - 1)
-        cnt = np.bincount(bins_up, minlength=nbin).astype(float)
-        u = np.bincount(bins_up, parts.vel[up, 0], nbin)
-        v = np.bincount(bins_up, parts.vel[up, 1], nbin)
-        p = np.bincount(bins_up, parts.p[up], nbin)
-        ok = cnt > 0
-        u[ok] /= cnt[ok]
-        v[ok] /= cnt[ok]
-        p[ok] /= cnt[ok]
-        # empty bins take the value below (or above for the first)
-        idx = np.where(ok, np.arange(nbin), 0)
-        np.maximum.accumulate(idx, out=idx)
-        u, v, p = u[idx], v[idx], p[idx]
+        ok, (u, v, p) = row_means(y[up], yb, self.dx,
+                                  (parts.vel[up, 0], parts.vel[up, 1], parts.p[up]))
         q = u[ok].sum() * self.dx
         if q > 0 and q_in > 0:
             u *= q_in / q
-        bo = np.clip(np.floor((y[out] - yb) / self.dx).astype(int), 0, nbin - 1)
+        bo = row_of(y[out], yb, self.dx, u.size)
         parts.vel[out, 0] = u[bo]
         parts.vel[out, 1] = v[bo]
         parts.p[out] = p[bo]

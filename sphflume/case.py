@@ -11,6 +11,8 @@ import tomllib
 from dataclasses import dataclass, field
 from pathlib import Path
 
+import numpy as np
+
 G = 9.81
 
 
@@ -67,8 +69,13 @@ class Flow:
                                     "the mean velocity of eq. (20), 2/3 U_max", "m/s", lo=0.0,
                                     hi=50.0, kind=float)
     start: str = F("plug", "initial state: 'plug' (the flume full at depth d moving at U_feed, the "
-                   "sane start, FLUME-NOTES) or 'rest' (still water, piston ramped over ramp_time)",
-                   choices=("plug", "rest"))
+                   "sane start, FLUME-NOTES), 'rest' (still water, piston ramped over ramp_time) "
+                   "or 'developed' (the flume full of the inflow_profile 'developed' flow)",
+                   choices=("plug", "rest", "developed"))
+    inflow_profile: str = F("uniform", "velocity profile fed at the inlet: 'uniform' (U_feed at "
+                            "every depth, the paper; the flow must develop) or 'developed' (the "
+                            "eq. (20) shape 1.5 U_feed (2 y/d - (y/d)^2), same discharge; needs "
+                            "inflow.treatment = 'buffer')", choices=("uniform", "developed"))
     ramp_time: float = F(1.0, "piston ramp from rest to U_feed when start = 'rest'", "s", lo=0.0)
     jitter: float = F(0.0, "random displacement of the initial fluid particles, as a fraction "
                       "of dx (a robustness test: the run must settle); fixed seed", "dx", lo=0.0,
@@ -87,6 +94,11 @@ class Numerics:
     xsph: float = F(0.2, "XSPH coefficient (Monaghan 1992); 0 switches it off", "-", lo=0.0, hi=1.0)
     shifting: float = F(2.0, "Fickian particle shifting coefficient A (with a Taylor velocity "
                         "correction); 0 switches it off", "-", lo=0.0, hi=50.0)
+    shifting_surface: str = F("none", "shifting near the free surface: 'none' (surface particles "
+                              "do not shift, the rows below shift freely) or 'tangential' (Lind et "
+                              "al. 2012: within a kernel of the surface only along it; quieter "
+                              "surface downstream, but the inflow region became less stable, see "
+                              "README)", choices=("none", "tangential"))
     shifting_model: str = F("skillen", "'skillen': D = A h |u| dt (Skillen et al. 2013), vanishes "
                             "at rest; 'lind': D = A h^2 per step (Lind et al. 2012), stronger, but "
                             "it stirs still water (2% of sqrt(gH) measured at A = 0.1)",
@@ -103,6 +115,10 @@ class Pressure:
                     "'divergence' (div u*/dt) or 'mixed' (div u*/dt + alpha density term, "
                     "Asai et al. 2012)", choices=("density", "divergence", "mixed"))
     alpha: float = F(0.05, "weight of the density term in the 'mixed' source", "-", lo=0.0, hi=1.0)
+    wall_source: str = F("fluid", "div u* of the 'divergence'/'mixed' source on wall rows: "
+                         "'fluid' (from the fluid's velocities relative to the wall particle) or "
+                         "'full' (all neighbours; a piston sliding over the resting bed then "
+                         "adds a spurious U_feed/dx)", choices=("fluid", "full"))
     gradient: str = F("corrected", "pressure gradient: 'symmetric' (eq. 15) or 'corrected' "
                       "(kernel-gradient-corrected difference form, no background-pressure error)",
                       choices=("symmetric", "corrected"))
@@ -133,8 +149,19 @@ class Bed:
 
 @dataclass(frozen=True)
 class Inflow:
+    treatment: str = F("piston", "'piston': the paper's melting piston, a wall column and two "
+                       "dummy columns standing extra_rows above the water; 'buffer': the same "
+                       "three columns as open inlet particles with prescribed velocity U_feed and "
+                       "pressure (hydrostatic plus the fluid's row-wise P' just downstream), no "
+                       "wall at the inlet, so no corner with the bed or the surface",
+                       choices=("buffer", "piston"))
     melt_offset: float = F(0.2, "the wall column melts past x_in + melt_offset dx", "dx", lo=0.2,
                            hi=0.3)
+    damping_length: float = F(0.0, "length of a sponge downstream of the inlet in which the "
+                              "vertical velocity is relaxed to zero (damps surface waves the "
+                              "inlet sheds); 0 = off", "m", lo=0.0)
+    damping_rate: float = F(20.0, "relaxation rate of the sponge at the inlet, falling as "
+                            "(1 - x/damping_length)^2 to 0 at its end", "1/s", lo=0.0)
     extra_rows: int = F(5, "rows of piston above the water (FLUME-NOTES: walls 5 dx taller)", "-",
                         lo=0, hi=50)
 
@@ -211,6 +238,13 @@ class Case:
                     for f in dataclasses.fields(SECTIONS[k])
                     if getattr(getattr(self, k), f.name) is not None}
                 for k in SECTIONS}
+
+
+def developed_shape(eta):
+    """u / U_mean of the eq. (20) profile at eta = y/d (clipped to [0, 1]):
+    1.5 (2 eta - eta^2), whose depth average is 1."""
+    e = np.clip(eta, 0.0, 1.0)
+    return 1.5 * (2.0 * e - e * e)
 
 
 def development_length(depth, u_mean, nu):
@@ -362,6 +396,10 @@ def resolve(c):
     buffer = c.outflow.buffer if c.outflow.buffer is not None else 3 * c.h
     if buffer <= 2 * c.h:
         raise CaseError("outflow.buffer", buffer, f"must be longer than 2 h = {2 * c.h:g} m")
+    if flow.inflow_profile == "developed" and c.inflow.treatment != "buffer":
+        raise CaseError("flow.inflow_profile", flow.inflow_profile,
+                        "'developed' needs inflow.treatment = 'buffer' (a wall piston moves as "
+                        "one block)")
     if isinstance(num.dt, float) and num.dt < num.dt_min:
         raise CaseError("numerics.dt", num.dt, f"must be >= numerics.dt_min = {num.dt_min:g} s")
     if fl.bed:

@@ -12,7 +12,8 @@ at y = -dx/2).
 import numpy as np
 from scipy.spatial import cKDTree
 
-from .particles import DUMMY, FLUID, INFLOW_DUMMY, INFLOW_WALL, OUTFLOW, WALL, Particles
+from .case import developed_shape
+from .particles import DUMMY, FLUID, INFLOW_DUMMY, INFLOW_WALL, INLET, OUTFLOW, WALL, Particles
 
 
 def bed_polyline(case):
@@ -98,13 +99,19 @@ def build(case):
     if not tank:
         # piston: wall column at x = -dx/2 (melts past x_in + offset dx) and two dummy columns
         y0 = bed_height(poly, 0.0)
-        rows = y0 + (np.arange(n_rows + case.inflow.extra_rows) + 0.5) * dx
+        # (or, treatment 'buffer', three columns of inlet particles as deep as the water)
+        buffer = case.inflow.treatment == "buffer"
+        rows = y0 + (np.arange(n_rows + (0 if buffer else case.inflow.extra_rows)) + 0.5) * dx
         cols = [-0.5 * dx, -1.5 * dx, -2.5 * dx]
         ppos = np.array([[x, y] for x in cols for y in rows])
-        pkind = np.array([INFLOW_WALL if i == 0 else INFLOW_DUMMY for i in range(3)
-                          for _ in rows], np.int8)
         front = nb + np.arange(rows.size)
-        ppartner = np.concatenate([np.full(rows.size, -1), front, front])
+        if buffer:
+            pkind = np.full(ppos.shape[0], INLET, np.int8)
+            ppartner = np.full(ppos.shape[0], -1)
+        else:
+            pkind = np.array([INFLOW_WALL if i == 0 else INFLOW_DUMMY for i in range(3)
+                              for _ in rows], np.int8)
+            ppartner = np.concatenate([np.full(rows.size, -1), front, front])
         pos.append(ppos)
         kind.append(pkind)
         partner.append(ppartner)
@@ -118,20 +125,22 @@ def build(case):
     parts = Particles(pos=pos, vel=np.zeros((n, 2)), p=np.zeros(n),
                       rho=np.full(n, case.fluid.rho0), kind=kind, pid=np.arange(n),
                       partner=partner.astype(np.int64), n_boundary=nb, next_id=n)
-    u0 = case.flow.feed_velocity if (not tank and case.flow.start == "plug") else 0.0
+    u0 = case.flow.feed_velocity if (not tank and case.flow.start != "rest") else 0.0
     fk = np.where(fl[:, 0] > L, OUTFLOW, FLUID) if not tank else np.full(fl.shape[0], FLUID)
     for k in (FLUID, OUTFLOW):
         sel = fl[fk == k]
         if sel.size:
             v = np.zeros_like(sel)
             v[:, 0] = u0
+            if case.flow.start == "developed":
+                v[:, 0] *= developed_shape((sel[:, 1] - bed_height(poly, sel[:, 0])) / depth)
             parts.append(sel, v, k, rho0=case.fluid.rho0)
     if piston is not None:
         parts.vel[piston["start"]:piston["stop"], 0] = u0
     # hydrostatic initial pressure (warm start of the first PPE)
     g = np.hypot(*case.gvec)
     surf = bed_height(poly, 0.0) + depth
-    wet = (parts.kind == FLUID) | (parts.kind == OUTFLOW) | (parts.kind == WALL)
+    wet = np.isin(parts.kind, (FLUID, OUTFLOW, WALL, INLET))
     parts.p[:] = np.where(wet, np.maximum(case.fluid.rho0 * g * (surf - parts.pos[:, 1]), 0.0), 0.0)
     span = x_hi - x_lo
     parts.park = (x_lo, ymin - 3 * h, 3 * h, max(int(span / (3 * h)), 1))

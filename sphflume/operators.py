@@ -8,7 +8,7 @@ import numpy as np
 from numba import njit, prange
 
 from .kernel import w
-from .particles import DUMMY, FLUID, INFLOW_DUMMY, INFLOW_WALL, OUTFLOW, WALL
+from .particles import DUMMY, FLUID, INFLOW_DUMMY, INFLOW_WALL, INLET, OUTFLOW, WALL
 
 ETA2 = 0.01  # eta^2 / h^2 in eqs. (18)-(19): keeps r -> 0 finite
 
@@ -93,7 +93,7 @@ def shepard_fluid_velocity(indptr, jj, wij, kind, vel, wall_vel, mode, n_boundar
         sw = 0.0
         for k in range(indptr[a], indptr[a + 1]):
             b = jj[k]
-            if kind[b] == FLUID or kind[b] == OUTFLOW:
+            if kind[b] == FLUID or kind[b] == OUTFLOW or kind[b] == INLET:
                 sx += vel[b, 0] * wij[k]
                 sy += vel[b, 1] * wij[k]
                 sw += wij[k]
@@ -131,6 +131,37 @@ def divergence(indptr, jj, rx, ry, fij, vol, L, vel):
     linear fields, unlike eq. (16) whose zeroth-order error grows with |u|."""
     G = velocity_gradient(indptr, jj, rx, ry, fij, vol, L, vel)
     return G[:, 0] + G[:, 3]
+
+
+@njit(cache=True, parallel=True)
+def wall_divergence(indptr, jj, rx, ry, fij, vol, L, vel, kind):
+    """Divergence of u* at boundary particles seen from the fluid only: the corrected
+    trace of L sum_fluid V_b (u_b - u_a) (x) grad W. It measures the fluid's flux
+    towards the wall particle; the other walls (a piston sliding over a resting bed)
+    would otherwise enter as a spurious U_feed/dx divergence. 0 for fluid particles."""
+    n = indptr.shape[0] - 1
+    out = np.zeros(n)
+    for a in prange(n):
+        if kind[a] == FLUID or kind[a] == OUTFLOW or kind[a] == INLET:
+            continue
+        g00 = 0.0
+        g01 = 0.0
+        g10 = 0.0
+        g11 = 0.0
+        for k in range(indptr[a], indptr[a + 1]):
+            b = jj[k]
+            if kind[b] != FLUID and kind[b] != OUTFLOW and kind[b] != INLET:
+                continue
+            c = vol[b] * fij[k]
+            du = (vel[b, 0] - vel[a, 0]) * c
+            dv = (vel[b, 1] - vel[a, 1]) * c
+            g00 += du * rx[k]
+            g01 += du * ry[k]
+            g10 += dv * rx[k]
+            g11 += dv * ry[k]
+        # trace of G L^T with G the uncorrected gradient
+        out[a] = g00 * L[a, 0] + g01 * L[a, 1] + g10 * L[a, 2] + g11 * L[a, 3]
+    return out
 
 
 @njit(cache=True, parallel=True)
@@ -195,13 +226,15 @@ def velocity_gradient(indptr, jj, rx, ry, fij, vol, L, vel):
 
 
 @njit(cache=True, parallel=True)
-def xsph_and_shift(indptr, jj, rx, ry, wij, fij, m, rho, vol, vel, kind, surface,
+def xsph_and_shift(indptr, jj, rx, ry, wij, fij, m, rho, vol, vel, kind, surf_normal,
                    eps, shift_a, shift_lind, h, dx, dt, w_dx):
     """Per FLUID particle: the XSPH velocity correction (Monaghan 1992),
     eps sum_b m_b/rho_ab (u_b - u_a) W_ab, and the Fickian shifting displacement
     dr = -D grad C with D = A h |u| dt (Skillen et al. 2013) or, if shift_lind,
     D = A h^2 (Lind et al. 2012), with the tensile term of Lind et al. (2012);
-    free-surface particles shift only along the surface.
+    particles at or near the free surface (surf_normal != 0) shift only along the
+    surface (Lind et al. 2012): there grad C is mostly the kernel truncation, and its
+    normal part would lift the rows below the surface into it.
     The shift is capped at 0.2 dx."""
     n = indptr.shape[0] - 1
     dv = np.zeros((n, 2))
@@ -231,14 +264,12 @@ def xsph_and_shift(indptr, jj, rx, ry, wij, fij, m, rho, vol, vel, kind, surface
                 d = shift_a * h * np.sqrt(vel[a, 0] ** 2 + vel[a, 1] ** 2) * dt
             sx = -d * cx
             sy = -d * cy
-            if surface[a]:
-                g = np.sqrt(cx * cx + cy * cy)
-                if g > 0.0:
-                    nx = -cx / g
-                    ny = -cy / g
-                    dn = sx * nx + sy * ny
-                    sx -= dn * nx
-                    sy -= dn * ny
+            nx = surf_normal[a, 0]
+            ny = surf_normal[a, 1]
+            if nx != 0.0 or ny != 0.0:
+                dn = sx * nx + sy * ny
+                sx -= dn * nx
+                sy -= dn * ny
             s = np.sqrt(sx * sx + sy * sy)
             cap = 0.2 * dx
             if s > cap:

@@ -11,9 +11,11 @@ INFLOW_WALL = 3  # front column of the inflow piston, PPE solved
 INFLOW_DUMMY = 4  # two columns behind it; pressure copied from the same row
 OUTFLOW = 5  # past x_out: prescribed velocity and pressure (Dirichlet)
 PARKED = 6  # a free slot: deleted particle waiting to be reused (not written out)
+INLET = 7  # inflow buffer: prescribed velocity U_feed and pressure (Dirichlet)
 
 KIND_NAMES = {FLUID: "fluid", WALL: "wall", DUMMY: "dummy", INFLOW_WALL: "inflow_wall",
-              INFLOW_DUMMY: "inflow_dummy", OUTFLOW: "outflow", PARKED: "parked"}
+              INFLOW_DUMMY: "inflow_dummy", OUTFLOW: "outflow", PARKED: "parked",
+              INLET: "inlet"}
 
 
 @dataclass

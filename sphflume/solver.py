@@ -18,7 +18,7 @@ from .boundaries import Outflow, Piston
 from .geometry import build
 from .kernel import w
 from .neighbours import at_positions, find_neighbours
-from .particles import FLUID, OUTFLOW, PARKED
+from .particles import FLUID, INLET, OUTFLOW, PARKED
 from .pressure import DIRICHLET, EXCLUDED, UNKNOWN, PressureSolver, assemble
 
 
@@ -134,8 +134,12 @@ class Simulation:
         # 3. PPE
         role = np.full(P.n, EXCLUDED, np.int8)
         role[solved & ~surf] = UNKNOWN
-        role[(solved & surf & ~dry) | (kind == OUTFLOW)] = DIRICHLET
-        pval = np.where(kind == OUTFLOW, P.p, self.surface_pressure(normal))
+        open_bc = (kind == OUTFLOW) | (kind == INLET)
+        if self.piston is not None and self.piston.buffer:
+            self.piston.prescribe_pressure(P, self.hydrostatic_pressure() if pc.hydrostatic
+                                           else np.zeros(P.n), self.h)
+        role[(solved & surf & ~dry) | open_bc] = DIRICHLET
+        pval = np.where(open_bc, P.p, self.surface_pressure(normal))
         if ph is not None:
             pval = pval - ph
         if pc.source == "density":
@@ -144,12 +148,21 @@ class Simulation:
             rho_star = op.summation_density(nbs.indptr, nbs.wij, m, h)
             src = (rho0 - rho_star) / (rho0 * dt * dt)
         else:
-            src = op.divergence(*args, nb.fij, vol, L, ustar) / dt
+            # wall rows: the fluid's flux towards the wall only; the full div u* mixes
+            # the resting bed with the moving piston (U_feed/dx behind the piston) and
+            # drove a spurious pressure ramp there
+            div = op.divergence(*args, nb.fij, vol, L, ustar)
+            if pc.wall_source == "fluid":
+                div = np.where(fluid, div, op.wall_divergence(*args, nb.fij, vol, L, ustar, kind))
+            src = div / dt
             if pc.source == "mixed" and pc.alpha > 0:
                 # density relaxation: compression everywhere, expansion only where the
                 # kernel is full (a deficit near the surface is truncation, not error)
+                # (fluid only: a wall's deficit is its geometry, e.g. the bed behind the
+                # piston, and relaxing it gave pressure jumps when the wall went dry)
                 near = self._near_surface(nb, surf)
                 drho = np.where(near, np.minimum(rho0 - rho, 0.0), rho0 - rho)
+                drho = np.where(fluid, drho, 0.0)
                 src += pc.alpha * drho / (rho0 * dt * dt)
         rho_c = rho if pc.gradient == "symmetric" else np.full(P.n, rho0)
         A, b = assemble(nb, m, rho_c, h, role, pval, src)
@@ -169,7 +182,8 @@ class Simulation:
         unew = np.where(fluid[:, None], ustar - dt * gp, P.vel)
 
         # 5. positions: eq. (10) + XSPH, then shifting with a Taylor velocity correction
-        dv, ds = op.xsph_and_shift(*args, nb.wij, nb.fij, m, rho, vol, unew, kind, surf,
+        dv, ds = op.xsph_and_shift(*args, nb.wij, nb.fij, m, rho, vol, unew, kind,
+                                   self._shift_normal(nb, surf & fluid, normal),
                                    c.numerics.xsph, c.numerics.shifting,
                                    c.numerics.shifting_model == "lind", h, self.dx, dt, self.w_dx)
         adv = 0.5 * (P.vel + unew) + dv
@@ -180,6 +194,10 @@ class Simulation:
             newpos += ds
             unew[:, 0] += G[:, 0] * ds[:, 0] + G[:, 1] * ds[:, 1]
             unew[:, 1] += G[:, 2] * ds[:, 0] + G[:, 3] * ds[:, 1]
+        if self.piston is not None and c.inflow.damping_length > 0:
+            s = 1.0 - P.pos[:, 0] / c.inflow.damping_length
+            sponge = fluid & (s > 0)
+            unew[sponge, 1] *= np.exp(-c.inflow.damping_rate * dt * s[sponge] ** 2)
         a = (unew[fluid] - P.vel[fluid]) / dt
         self.acc_max = float(np.sqrt((a ** 2).sum(1)).max()) if a.size else 0.0
         P.vel = unew
@@ -214,6 +232,26 @@ class Simulation:
         """sum_b V_b W_ab + V_a W(0) with lattice volumes: 1 in a full kernel, 0.94 for a
         particle of the top row of a flat surface, 0.32 (h = 1.2 dx) for one alone."""
         return _row_sum(nb, vol[nb.j] * nb.wij) + vol * w(0.0, self.h)
+
+    def _shift_normal(self, nb, surf, normal):
+        """Directions removed from the shift: 'none' (no shifting at the surface, the
+        rows below shift freely) or 'tangential' (Lind et al. 2012: within a kernel of
+        the surface only the tangential part)."""
+        if self.case.numerics.shifting_surface == "tangential":
+            return self._surface_normal(nb, surf, normal)
+        # the own grad C direction: its removal leaves no shift at all
+        return np.where(surf[:, None], normal, 0.0)
+
+    @staticmethod
+    def _surface_normal(nb, surf, normal):
+        """Unit surface normal at particles within a kernel of the free surface: the
+        kernel-weighted mean of the free-surface particles' normals (0 elsewhere)."""
+        s = np.where(surf, 1.0, 0.0)
+        ws = s[nb.j] * nb.wij
+        n = np.stack([_row_sum(nb, ws * normal[nb.j, 0]), _row_sum(nb, ws * normal[nb.j, 1])], 1)
+        n += (s * w(0.0, 1.0))[:, None] * normal  # self term (scale is irrelevant)
+        g = np.sqrt((n ** 2).sum(1))
+        return np.where(g[:, None] > 1e-12, n / np.maximum(g, 1e-300)[:, None], 0.0)
 
     @staticmethod
     def _near_surface(nb, surf):

@@ -1,0 +1,136 @@
+"""The inlet buffer, the developed inflow, the wall source and the near-surface shift."""
+
+import numpy as np
+import pytest
+
+from sphflume import case as C
+from sphflume import operators as op
+from sphflume.geometry import build
+from sphflume.neighbours import find_neighbours
+from sphflume.particles import FLUID, INLET, WALL
+from sphflume.solver import Simulation
+
+from conftest import lattice
+
+
+def _case(**over):
+    base = {"flume": {"slope": 4e-4, "length": 1.0}, "fluid": {"nu": 1e-4},
+            "numerics": {"dx": 0.02}, "inflow": {"treatment": "buffer"}}
+    for k, v in over.items():
+        base.setdefault(k, {}).update(v)
+    return C.from_dict(base)
+
+
+def test_buffer_is_three_columns_as_deep_as_the_water():
+    c = _case()
+    P, info = build(c)
+    inlet = P.pos[P.kind == INLET]
+    assert inlet.shape[0] == 3 * info["n_rows"]
+    assert np.allclose(sorted(set(np.round(inlet[:, 0] / 0.02, 6))), [-2.5, -1.5, -0.5])
+    assert inlet[:, 1].max() < 0.1  # no rows above the water: no wall at the surface
+
+
+def test_developed_inflow_rows_carry_the_feed_discharge():
+    c = _case(flow={"inflow_profile": "developed", "start": "developed"})
+    sim = Simulation(c)
+    shape = sim.piston.row_shape
+    n = shape.size
+    assert abs(shape.mean() - 1.0) < 1e-12
+    # the eq. (20) shape: slowest row at the bed, fastest at the surface, ratio as eq. (20)
+    eta = (np.arange(n) + 0.5) / n
+    ref = 2 * eta - eta ** 2
+    assert np.allclose(shape / shape[-1], ref / ref[-1], rtol=1e-12)
+    # the interior starts on the same profile (eq. 20 with U_mean = U_feed)
+    f = sim.parts.kind == FLUID
+    y = sim.parts.pos[f, 1]
+    u = sim.parts.vel[f, 0]
+    e = y / c.flow.depth
+    assert np.allclose(u, 1.5 * c.flow.feed_velocity * (2 * e - e * e), rtol=1e-12)
+
+
+def test_buffer_feeds_exactly_its_discharge():
+    c = _case(flow={"inflow_profile": "developed"})
+    sim = Simulation(c)
+    steps = 0
+    while sim.t < 0.6:
+        sim.step()
+        steps += 1
+    dx = c.numerics.dx
+    # each row melts one particle per dx travelled: U_feed d t / dx^2, within one per row
+    expect = c.flow.feed_velocity * c.flow.depth * sim.t / dx ** 2
+    assert abs(sim.piston.created - expect) <= sim.piston.row_shape.size
+    assert sim.piston.created > 0
+    assert sim.accounting()["particle_balance"] == 0
+
+
+def test_developed_inflow_needs_the_buffer():
+    with pytest.raises(C.CaseError, match="inflow.treatment"):
+        _case(flow={"inflow_profile": "developed"}, inflow={"treatment": "piston"})
+
+
+def _wall_and_fluid(dx=0.01, n=24):
+    pos = lattice(n, dx)
+    pos[:, 1] -= 3 * dx  # rows 0-2 below y = 0 are wall
+    kind = np.where(pos[:, 1] < 0, WALL, FLUID).astype(np.int8)
+    nb = find_neighbours(pos, 1.2 * dx)
+    rho = op.summation_density(nb.indptr, nb.wij, 1000 * dx * dx, 1.2 * dx)
+    vol = np.full(len(pos), dx * dx)
+    _, L, _ = op.geometry(nb.indptr, nb.j, nb.rx, nb.ry, nb.fij, vol)
+    return pos, kind, nb, vol, L, rho
+
+
+def test_wall_source_sees_only_the_fluid_flux():
+    pos, kind, nb, vol, L, _ = _wall_and_fluid()
+    args = (nb.indptr, nb.j, nb.rx, nb.ry, nb.fij, vol, L)
+    x = pos[:, 0]
+    top = (kind == WALL) & (pos[:, 1] > -0.01) & (x > 0.05) & (x < 0.19)  # top wall row, mid
+    # a wall sliding under the fluid (a piston over the bed) : the full divergence sees
+    # the velocity jump between walls, the fluid-relative one sees nothing
+    vel = np.zeros((len(pos), 2))
+    vel[(kind == WALL) & (x < 0.12), 0] = 0.13
+    full = op.divergence(*args, vel)
+    rel = op.wall_divergence(*args, vel, kind)
+    assert np.abs(full[top & (np.abs(x - 0.12) < 0.02)]).max() > 1.0
+    assert np.abs(rel[top]).max() < 1e-10
+    # fluid moving along the wall: no flux into it
+    vel = np.zeros((len(pos), 2))
+    vel[kind == FLUID, 0] = 0.13
+    assert np.abs(op.wall_divergence(*args, vel, kind)[top]).max() < 1e-10
+    # fluid approaching the wall at 1 cm/s: a compression (negative) at the wall
+    vel = np.zeros((len(pos), 2))
+    vel[kind == FLUID, 1] = -0.01
+    assert (op.wall_divergence(*args, vel, kind)[top] < -0.1).all()
+
+
+@pytest.mark.parametrize("mode", ["none", "tangential"])
+def test_shifting_does_not_lift_the_rows_below_a_flat_surface(mode):
+    dx = 0.01
+    pos = lattice(24, dx)
+    n = len(pos)
+    nb = find_neighbours(pos, 1.2 * dx)
+    m = 1000 * dx * dx
+    rho = op.summation_density(nb.indptr, nb.wij, m, 1.2 * dx)
+    vol = m / rho
+    divr, L, normal = op.geometry(nb.indptr, nb.j, nb.rx, nb.ry, nb.fij, vol)
+    kind = np.zeros(n, np.int8)
+    surf = divr < 1.5
+    c = _case(numerics={"dx": dx, "shifting_surface": mode})
+    sim = Simulation.__new__(Simulation)
+    sim.case = c
+    sn = sim._shift_normal(nb, surf, normal)
+    vel = np.zeros((n, 2))
+    vel[:, 0] = 0.2
+    from sphflume.kernel import w
+    _, ds = op.xsph_and_shift(nb.indptr, nb.j, nb.rx, nb.ry, nb.wij, nb.fij, m, rho, vol, vel,
+                              kind, sn, 0.0, 2.0, False, 1.2 * dx, dx, 2e-3, w(dx, 1.2 * dx))
+    y, x = pos[:, 1], pos[:, 0]
+    mid = (x > 0.06) & (x < 0.18)
+    second = mid & (np.abs(y - (y.max() - dx)) < 1e-9)
+    top = mid & (np.abs(y - y.max()) < 1e-9)
+    assert np.abs(ds[top, 1]).max() < 1e-12  # the surface row never shifts across
+    if mode == "tangential":
+        assert np.abs(ds[second, 1]).max() < 1e-12
+    else:
+        # the truncated kernel shifts the second row across the surface layer (measured:
+        # 0.01 dx a step, towards the interior), what 'tangential' removes
+        assert np.abs(ds[second, 1]).min() > 0.005 * dx
