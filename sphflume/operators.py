@@ -133,6 +133,24 @@ def divergence(indptr, jj, rx, ry, fij, vol, L, vel):
     return G[:, 0] + G[:, 3]
 
 
+@njit(cache=True)
+def _velocity_gradient_sums(indptr, jj, rx, ry, fij, vol, vel, a, kind, fluid_only):
+    """sum_b V_b (u_b - u_a) (x) grad W_ab as (du_x, du_y, dv_x, dv_y) sums, over all
+    neighbours or, if fluid_only, over the FLUID / OUTFLOW / INLET ones."""
+    s = np.zeros(4)
+    for k in range(indptr[a], indptr[a + 1]):
+        b = jj[k]
+        if fluid_only and kind[b] != FLUID and kind[b] != OUTFLOW and kind[b] != INLET:
+            continue
+        cu = vol[b] * (vel[b, 0] - vel[a, 0]) * fij[k]
+        cv = vol[b] * (vel[b, 1] - vel[a, 1]) * fij[k]
+        s[0] += cu * rx[k]
+        s[1] += cu * ry[k]
+        s[2] += cv * rx[k]
+        s[3] += cv * ry[k]
+    return s
+
+
 @njit(cache=True, parallel=True)
 def wall_divergence(indptr, jj, rx, ry, fij, vol, L, vel, kind):
     """Divergence of u* at boundary particles seen from the fluid only: the corrected
@@ -144,23 +162,8 @@ def wall_divergence(indptr, jj, rx, ry, fij, vol, L, vel, kind):
     for a in prange(n):
         if kind[a] == FLUID or kind[a] == OUTFLOW or kind[a] == INLET:
             continue
-        g00 = 0.0
-        g01 = 0.0
-        g10 = 0.0
-        g11 = 0.0
-        for k in range(indptr[a], indptr[a + 1]):
-            b = jj[k]
-            if kind[b] != FLUID and kind[b] != OUTFLOW and kind[b] != INLET:
-                continue
-            c = vol[b] * fij[k]
-            du = (vel[b, 0] - vel[a, 0]) * c
-            dv = (vel[b, 1] - vel[a, 1]) * c
-            g00 += du * rx[k]
-            g01 += du * ry[k]
-            g10 += dv * rx[k]
-            g11 += dv * ry[k]
-        # trace of G L^T with G the uncorrected gradient
-        out[a] = g00 * L[a, 0] + g01 * L[a, 1] + g10 * L[a, 2] + g11 * L[a, 3]
+        s = _velocity_gradient_sums(indptr, jj, rx, ry, fij, vol, vel, a, kind, True)
+        out[a] = s[0] * L[a, 0] + s[1] * L[a, 1] + s[2] * L[a, 2] + s[3] * L[a, 3]
     return out
 
 
@@ -208,16 +211,9 @@ def velocity_gradient(indptr, jj, rx, ry, fij, vol, L, vel):
     """Corrected velocity gradient G[a] = (du/dx, du/dy, dv/dx, dv/dy)."""
     n = indptr.shape[0] - 1
     out = np.empty((n, 4))
+    none = np.zeros(1, np.int8)
     for a in prange(n):
-        s = np.zeros(4)
-        for k in range(indptr[a], indptr[a + 1]):
-            b = jj[k]
-            cu = vol[b] * (vel[b, 0] - vel[a, 0]) * fij[k]
-            cv = vol[b] * (vel[b, 1] - vel[a, 1]) * fij[k]
-            s[0] += cu * rx[k]
-            s[1] += cu * ry[k]
-            s[2] += cv * rx[k]
-            s[3] += cv * ry[k]
+        s = _velocity_gradient_sums(indptr, jj, rx, ry, fij, vol, vel, a, none, False)
         out[a, 0] = L[a, 0] * s[0] + L[a, 1] * s[1]
         out[a, 1] = L[a, 2] * s[0] + L[a, 3] * s[1]
         out[a, 2] = L[a, 0] * s[2] + L[a, 1] * s[3]
