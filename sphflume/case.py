@@ -91,6 +91,9 @@ class Numerics:
                    hi=1.0, lo_open=True)
     dt_max: float = F(2e-3, "largest adaptive step", "s", lo=0.0, lo_open=True)
     dt_min: float = F(1e-7, "an adaptive step below this is a failure", "s", lo=0.0, lo_open=True)
+    position_update: str = F("symplectic", "particle positions: 'trapezoidal' (eq. 10, r += (u_t + "
+                             "u_t+1)/2 dt; amplifies surface waves) or 'symplectic' (r += u_t+1 dt)",
+                             choices=("symplectic", "trapezoidal"))
     xsph: float = F(0.2, "XSPH coefficient (Monaghan 1992); 0 switches it off", "-", lo=0.0, hi=1.0)
     shifting: float = F(2.0, "Fickian particle shifting coefficient A (with a Taylor velocity "
                         "correction); 0 switches it off", "-", lo=0.0, hi=50.0)

@@ -186,7 +186,14 @@ class Simulation:
                                    self._shift_normal(nb, surf & fluid, normal),
                                    c.numerics.xsph, c.numerics.shifting,
                                    c.numerics.shifting_model == "lind", h, self.dx, dt, self.w_dx)
-        adv = 0.5 * (P.vel + unew) + dv
+        # eq. (10) averages u_t and u_t+1; with the surface's restoring force taken at r_t
+        # that update amplifies a wave of frequency w by 1 + (w dt)^2 / 4 a step (the
+        # shortest surface waves grow in about a second); the symplectic update
+        # r_t+1 = r_t + u_t+1 dt keeps their amplitude
+        if c.numerics.position_update == "symplectic":
+            adv = unew + dv
+        else:
+            adv = 0.5 * (P.vel + unew) + dv
         moving = fluid | (kind == OUTFLOW)
         newpos = P.pos + np.where(moving[:, None], dt * np.where(fluid[:, None], adv, P.vel), 0.0)
         if c.numerics.shifting > 0:
