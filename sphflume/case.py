@@ -188,6 +188,10 @@ class Run:
 class Output:
     interval: float = F(1.0, "simulated time between snapshots (npz + VTU)", "s", lo=0.0,
                         lo_open=True)
+    checkpoint_interval: float | None = F(None, "simulated time between checkpoints "
+                                          "(checkpoint.npz, for `sphflume resume`); default: "
+                                          "output.interval", "s", lo=0.0, lo_open=True,
+                                          kind=float)
     section: float | None = F(None, "x of the measured profile; default: middle of the measured "
                               "section (channel) or of the tank", "m", kind=float)
     average_window: float | None = F(None, "time window at the end of the run over which the "

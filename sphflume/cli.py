@@ -1,4 +1,5 @@
-"""Command line: `sphflume run CASE [--set K=V]... [--out DIR]`, `sphflume fields`.
+"""Command line: `sphflume run CASE [--set K=V]... [--out DIR] [--force]`,
+`sphflume resume DIR`, `sphflume check CASE`, `sphflume fields`.
 
 Exit codes: 0 finished, 2 bad input, 3 numerical failure, 130 interrupted.
 """
@@ -24,6 +25,11 @@ def main(argv=None):
                    help="override a field, e.g. --set flow.depth=0.15 (repeatable)")
     r.add_argument("--out", default=None, help="output folder (default results/<case name>)")
     r.add_argument("--quiet", action="store_true", help="no progress bar")
+    r.add_argument("--force", action="store_true",
+                   help="replace the results of another run in the output folder")
+    rs = sub.add_parser("resume", help="continue a stopped, interrupted or killed run")
+    rs.add_argument("dir", help="the run's output folder (holds case.toml, checkpoint.npz)")
+    rs.add_argument("--quiet", action="store_true", help="no progress bar")
     c = sub.add_parser("check", help="validate a case and print it fully resolved")
     c.add_argument("case")
     c.add_argument("--set", action="append", default=[], metavar="KEY=VALUE")
@@ -33,6 +39,14 @@ def main(argv=None):
     if args.cmd == "fields":
         print(field_table())
         return 0
+    if args.cmd == "resume":
+        from pathlib import Path
+        d = Path(args.dir)
+        if not (d / "checkpoint.npz").is_file() or not (d / "case.toml").is_file():
+            print(f"sphflume: bad input: resume = {args.dir!r}: not a run folder with a "
+                  "checkpoint (needs case.toml and checkpoint.npz)", file=sys.stderr)
+            return 2
+        args.case, args.set, args.out, args.force = str(d / "case.toml"), [], str(d), False
     try:
         case = load(args.case, args.set)
     except CaseError as e:
@@ -44,8 +58,13 @@ def main(argv=None):
         import tomli_w
         print(tomli_w.dumps(case.to_dict()))
         return 0
-    from .runner import run
-    summary = run(case, args.out, quiet=args.quiet)
+    from .runner import OutputExists, run
+    try:
+        summary = run(case, args.out, quiet=args.quiet, resume=args.cmd == "resume",
+                      force=args.force)
+    except OutputExists as e:
+        print(f"sphflume: bad input: {e}", file=sys.stderr)
+        return 2
     out = summary["output_dir"]
     status = summary["status"]
     print(f"sphflume: {status} after {summary['steps']} steps, t = {summary['t_end_s']:.3f} s, "

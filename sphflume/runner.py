@@ -9,7 +9,7 @@ from pathlib import Path
 import numpy as np
 import tomli_w
 
-from . import analysis, output
+from . import analysis, checkpoint, output
 from .particles import FLUID, OUTFLOW
 from .solver import Simulation
 
@@ -62,65 +62,103 @@ class ProfileSampler:
         return self.sum / self.n, self.sum_p / self.n
 
 
-def run(case, out_dir=None, quiet=False, progress=True):
-    """Run a case into out_dir; returns the summary dict."""
+class OutputExists(RuntimeError):
+    """The output folder holds another run."""
+
+
+def _prepare(out, force):
+    """Refuse to write over another run's folder unless force (then clear its files)."""
+    if (out / "summary.json").exists() or (out / "checkpoint.npz").exists():
+        if not force:
+            raise OutputExists(f"{out}/ holds the results of another run: choose another --out, "
+                               f"continue it with `sphflume resume {out}`, or pass --force to "
+                               "replace it")
+        for sub in ("vtu", "snapshots"):
+            for f in (out / sub).glob("*"):
+                f.unlink()
+        for name in ("summary.json", "checkpoint.npz", "history.csv", "particles.pvd",
+                     "profile.csv", "profile.png", "particles.png"):
+            (out / name).unlink(missing_ok=True)
+
+
+def run(case, out_dir=None, quiet=False, progress=True, resume=False, force=False):
+    """Run a case into out_dir (or, resume=True, continue the run checkpointed there);
+    returns the summary dict."""
     _threads(case.run.threads)
     out = Path(out_dir or Path("results") / case.case.name)
-    out.mkdir(parents=True, exist_ok=True)
+    if not resume:
+        if out.exists():
+            _prepare(out, force)
+        out.mkdir(parents=True, exist_ok=True)
     (out / "vtu").mkdir(exist_ok=True)
     (out / "snapshots").mkdir(exist_ok=True)
-    output.write_text(out / "case.toml", tomli_w.dumps(case.to_dict()))
+    if not resume:
+        output.write_text(out / "case.toml", tomli_w.dumps(case.to_dict()))
     sim = Simulation(case)
     sampler = ProfileSampler(case, sim.info)
-    pvd = []
+    st = dict(pvd=[], history=[], next_out=0.0, n_out=0, particle_steps=0, wall_before=0.0,
+              next_ckpt=0.0, resumed=0)
+    if resume:
+        st = checkpoint.load(out / "checkpoint.npz", sim)
+        st["resumed"] += 1
+        sampler.__dict__.update(sum=np.array(st["sampler"]["sum"]),
+                                sum_p=np.array(st["sampler"]["sum_p"]),
+                                n=st["sampler"]["n"], next_t=st["sampler"]["next_t"])
+    ckpt_every = case.output.checkpoint_interval or case.output.interval
     summary = dict(case=case.case.name, status="running", output_dir=str(out))
     output.write_json(out / "summary.json", summary)
-    next_out = 0.0
-    n_out = 0
+    history, pvd = st["history"], st["pvd"]
     t0 = time.perf_counter()
-    particle_steps = 0
     bar = None
     if progress and not quiet:
         from tqdm import tqdm
-        bar = tqdm(total=case.run.t_end, unit="s", file=sys.stderr, dynamic_ncols=True,
-                   mininterval=1.0 if sys.stderr.isatty() else 30.0,
+        bar = tqdm(total=case.run.t_end, initial=sim.t, unit="s", file=sys.stderr,
+                   dynamic_ncols=True, mininterval=1.0 if sys.stderr.isatty() else 30.0,
                    bar_format="{l_bar}{bar}| {n:.3f}/{total:.3f} s [{elapsed}<{remaining}] {postfix}")
     status, reason = "finished", None
-
-    history = []
 
     def record():
         """One line of history.csv: the instantaneous profile against the reference."""
         res = sampler.profile(sim)
         row = dict(t=sim.t, step=sim.step_no, particles=sim.n_active, dt=sim.dt or 0.0,
-                   u_bed=res[0, 0], u_top=res[-1, 0])
+                   u_bed=float(res[0, 0]), u_top=float(res[-1, 0]))
         if case.flume.type == "channel" and case.u_max > 0:
             ref = analysis.laminar_profile(sampler.y, sim.info["depth"], case.u_max)
-            row["l2_error"] = analysis.profile_errors(res[:, 0], ref)[0]
+            row["l2_error"] = float(analysis.profile_errors(res[:, 0], ref)[0])
         history.append(row)
         output.write_text(out / "history.csv", ",".join(history[0]) + "\n" + "".join(
             ",".join(f"{v:.6g}" for v in r.values()) + "\n" for r in history))
 
     def snapshot():
-        nonlocal n_out
         record()
-        name = f"step_{n_out:05d}.vtu"
+        name = f"step_{st['n_out']:05d}.vtu"
         output.write_vtu(out / "vtu" / name, sim.parts)
-        output.write_npz(out / "snapshots" / f"step_{n_out:05d}.npz", sim.parts, sim.t, sim.step_no)
+        output.write_npz(out / "snapshots" / f"step_{st['n_out']:05d}.npz", sim.parts, sim.t,
+                         sim.step_no)
         pvd.append((sim.t, f"vtu/{name}"))
         output.write_pvd(out / "particles.pvd", pvd)
-        n_out += 1
+        st["n_out"] += 1
 
+    def save_checkpoint():
+        st["sampler"] = dict(sum=sampler.sum.tolist(), sum_p=sampler.sum_p.tolist(),
+                             n=sampler.n, next_t=sampler.next_t)
+        st["wall_before"] = wall_before + time.perf_counter() - t0
+        checkpoint.save(out / "checkpoint.npz", sim, st)
+
+    wall_before = st["wall_before"]
     try:
         while sim.t < case.run.t_end - 1e-12:
-            if sim.t + 1e-12 >= next_out:
+            if sim.t + 1e-12 >= st["next_out"]:
                 if case.output.vtu:
                     snapshot()
                 else:
                     record()
-                next_out += case.output.interval
+                st["next_out"] += case.output.interval
+            if sim.t + 1e-12 >= st["next_ckpt"]:
+                st["next_ckpt"] += ckpt_every
+                save_checkpoint()
             dt = sim.step()
-            particle_steps += sim.n_active
+            st["particle_steps"] += sim.n_active
             sampler.maybe_sample(sim)
             if bar is not None and (sim.step_no % 10 == 0):
                 bar.n = min(sim.t, case.run.t_end)
@@ -129,19 +167,24 @@ def run(case, out_dir=None, quiet=False, progress=True):
     except KeyboardInterrupt:
         status, reason = "interrupted", "Ctrl-C"
     except Exception as e:  # numerical failure: keep what we have, report it
-        status, reason = "failed", f"{type(e).__name__}: {e}"
+        status, reason = "failed", f"{type(e).__name__}: {e} (t = {sim.t:.6g} s)"
     finally:
         if bar is not None:
             bar.n = min(sim.t, case.run.t_end)
             bar.close()
-    wall = time.perf_counter() - t0
-    if case.output.vtu:
+    wall = wall_before + time.perf_counter() - t0
+    if case.output.vtu and status != "failed":
+        snapshot()
+    elif status == "failed":
+        # the failing state, for ParaView, beside the last good checkpoint
         try:
-            snapshot()
+            output.write_vtu(out / "vtu" / "failed.vtu", sim.parts)
         except Exception:  # a state that cannot be written is reported below anyway
             pass
-    summary.update(_finish(case, sim, sampler, out, wall, particle_steps))
+    summary.update(_finish(case, sim, sampler, out, wall, st["particle_steps"]))
     summary["status"] = status
+    summary["state_digest"] = checkpoint.state_digest(sim.parts)
+    summary["resumed"] = st["resumed"]
     if reason:
         summary["reason"] = reason
     output.write_json(out / "summary.json", summary)

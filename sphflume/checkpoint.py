@@ -1,0 +1,93 @@
+"""Checkpoints: the full state of a run, so that `sphflume resume DIR` continues it
+and finishes exactly as the uninterrupted run would (same machine, same threads).
+
+One file, `checkpoint.npz`, written atomically (a kill leaves the previous complete
+one): every particle array of the Simulation, the scalars of the Simulation, the
+piston, the outflow and the PPE solver, and the runner's own state (time-averaging
+accumulators, history, .pvd index, output counters) as one JSON string. The AMG
+hierarchy is not stored: with `pressure.rebuild_every = 1` (the default) it is
+rebuilt every step anyway; with a longer reuse the resumed run rebuilds it at once,
+so it is then equal to the uninterrupted run only to the PPE tolerance.
+"""
+
+import hashlib
+import io
+import json
+
+import numpy as np
+
+from . import output
+from .particles import PARKED
+
+ARRAYS = ("pos", "vel", "p", "rho", "kind", "pid", "partner")
+FORMAT = 1
+
+
+def _scalars(sim):
+    P, ppe = sim.parts, sim.ppe
+    s = dict(t=sim.t, step_no=sim.step_no, dt=sim.dt, acc_max=sim.acc_max,
+             n_fluid0=sim.n_fluid0, lost=sim.lost,
+             parts=dict(n_boundary=P.n_boundary, next_id=P.next_id, park=list(P.park),
+                        spot=P._spot),
+             ppe=dict(last_iterations=ppe.last_iterations, last_residual=ppe.last_residual,
+                      total_iterations=ppe.total_iterations, solves=ppe.solves,
+                      rebuilds=ppe.rebuilds, iters_at_build=ppe._iters_at_build,
+                      age=ppe._age))
+    if sim.piston is not None:
+        s["piston_created"] = sim.piston.created
+        s["outflow_deleted"] = sim.outflow.deleted
+    return s
+
+
+def save(path, sim, runner_state):
+    """Write the checkpoint atomically; runner_state must be JSON-serialisable."""
+    meta = dict(format=FORMAT, sim=_scalars(sim), runner=runner_state)
+    arrays = {k: getattr(sim.parts, k) for k in ARRAYS}
+    arrays["surface"] = sim.surface
+
+    def w(p):
+        buf = io.BytesIO()
+        np.savez(buf, meta=np.array(json.dumps(meta)), **arrays)
+        with open(p, "wb") as fh:
+            fh.write(buf.getvalue())
+    output.atomic_write(path, w, ".npz")
+
+
+def load(path, sim):
+    """Restore a Simulation built from the same case; returns the runner state."""
+    with np.load(path, allow_pickle=False) as z:
+        meta = json.loads(str(z["meta"]))
+        if meta.get("format") != FORMAT:
+            raise ValueError(f"checkpoint format {meta.get('format')} is not {FORMAT}")
+        P = sim.parts
+        for k in ARRAYS:
+            setattr(P, k, z[k].copy())
+        sim.surface = z["surface"].copy()
+    s = meta["sim"]
+    sim.t, sim.step_no, sim.dt, sim.acc_max = s["t"], s["step_no"], s["dt"], s["acc_max"]
+    sim.n_fluid0, sim.lost = s["n_fluid0"], s["lost"]
+    ps = s["parts"]
+    P.n_boundary, P.next_id, P.park, P._spot = (ps["n_boundary"], ps["next_id"],
+                                                tuple(ps["park"]), ps["spot"])
+    q, ppe = s["ppe"], sim.ppe
+    ppe.last_iterations, ppe.last_residual = q["last_iterations"], q["last_residual"]
+    ppe.total_iterations, ppe.solves, ppe.rebuilds = (q["total_iterations"], q["solves"],
+                                                      q["rebuilds"])
+    ppe._iters_at_build, ppe._age = q["iters_at_build"], q["age"]
+    ppe._ml = None  # rebuilt on the next solve
+    if sim.piston is not None:
+        sim.piston.created = s["piston_created"]
+        sim.outflow.deleted = s["outflow_deleted"]
+    return meta["runner"]
+
+
+def state_digest(parts):
+    """SHA-256 of the particle state in a canonical order (ids sorted): positions,
+    velocities, pressures, densities and kinds of every particle in the domain."""
+    a = parts.kind != PARKED
+    order = np.argsort(parts.pid[a], kind="stable")
+    h = hashlib.sha256()
+    for arr in (parts.pid[a], parts.kind[a].astype(np.int64), parts.pos[a], parts.vel[a],
+                parts.p[a], parts.rho[a]):
+        h.update(np.ascontiguousarray(arr[order]).tobytes())
+    return h.hexdigest()

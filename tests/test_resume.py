@@ -1,0 +1,108 @@
+"""Checkpoint and resume: a run killed with SIGKILL and resumed ends in the same state,
+bit for bit, as the uninterrupted run; what a kill leaves is readable."""
+
+import json
+import os
+import random
+import re
+import signal
+import subprocess
+import sys
+import time
+
+import numpy as np
+import pytest
+
+CASE = ["cases/laminar-d010.toml", "--set", "numerics.dx=0.02", "--set", "flume.length=1.0",
+        "--set", "run.t_end=0.6", "--set", "output.interval=0.2", "--set",
+        "output.checkpoint_interval=0.1", "--set", "output.average_window=0.3", "--quiet"]
+ENV = dict(os.environ, OPENBLAS_NUM_THREADS="1")
+
+
+def _cli(*args, **kw):
+    return subprocess.run([sys.executable, "-m", "sphflume.cli", *args], capture_output=True,
+                          text=True, env=ENV, **kw)
+
+
+def _ckpt_time(d):
+    try:
+        with np.load(d / "checkpoint.npz") as z:
+            return json.loads(str(z["meta"]))["sim"]["t"]
+    except (OSError, KeyError, ValueError):
+        return -1.0
+
+
+def _all_readable(d):
+    import meshio
+    json.loads((d / "summary.json").read_text())
+    pvd = (d / "particles.pvd").read_text()
+    files = re.findall(r'file="([^"]+)"', pvd)
+    assert files, "the .pvd lists no file"
+    for f in files:
+        assert (d / f).is_file(), f"{f} listed in the .pvd but missing"
+        meshio.read(d / f)
+    for f in (d / "snapshots").glob("*.npz"):
+        with np.load(f) as z:
+            z["pos"]
+    with np.load(d / "checkpoint.npz") as z:
+        json.loads(str(z["meta"]))
+
+
+@pytest.fixture(scope="module")
+def reference(tmp_path_factory):
+    d = tmp_path_factory.mktemp("ref")
+    r = _cli("run", *CASE, "--out", str(d))
+    assert r.returncode == 0, r.stderr
+    return json.loads((d / "summary.json").read_text())
+
+
+def test_killed_run_resumes_to_the_same_state(reference, tmp_path):
+    d = tmp_path / "killed"
+    p = subprocess.Popen([sys.executable, "-m", "sphflume.cli", "run", *CASE, "--out", str(d)],
+                         env=ENV, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    t0 = time.time()
+    while _ckpt_time(d) <= 0.0 and p.poll() is None and time.time() - t0 < 300:
+        time.sleep(0.2)
+    time.sleep(random.Random().uniform(0.0, 2.0))
+    p.send_signal(signal.SIGKILL)
+    p.wait()
+    assert json.loads((d / "summary.json").read_text())["status"] == "running"
+    _all_readable(d)
+    r = _cli("resume", str(d))
+    assert r.returncode == 0, r.stderr
+    s = json.loads((d / "summary.json").read_text())
+    assert s["status"] == "finished" and s["resumed"] == 1
+    assert s["state_digest"] == reference["state_digest"]
+    assert s["steps"] == reference["steps"]
+    _all_readable(d)
+
+
+def test_an_existing_run_is_not_overwritten(reference, tmp_path):
+    d = tmp_path / "twice"
+    assert _cli("run", *CASE, "--set", "run.t_end=0.05", "--set", "output.average_window=0.02", "--out", str(d)).returncode == 0
+    before = (d / "summary.json").read_text()
+    r = _cli("run", *CASE, "--set", "run.t_end=0.05", "--set", "output.average_window=0.02", "--out", str(d))
+    assert r.returncode == 2 and "--force" in r.stderr and "Traceback" not in r.stderr
+    assert (d / "summary.json").read_text() == before
+    assert _cli("run", *CASE, "--set", "run.t_end=0.05", "--set", "output.average_window=0.02", "--out", str(d), "--force").returncode == 0
+
+
+def test_resume_of_a_folder_without_checkpoint_is_bad_input(tmp_path):
+    r = _cli("resume", str(tmp_path))
+    assert r.returncode == 2 and "checkpoint" in r.stderr and "Traceback" not in r.stderr
+
+
+def test_an_unstable_run_stops_with_exit_3_and_a_good_checkpoint(tmp_path):
+    d = tmp_path / "unstable"
+    r = _cli("run", *CASE, "--set", "numerics.dt=0.05", "--set", "run.t_end=5.0", "--set",
+             "output.average_window=0.1", "--set", "output.checkpoint_interval=0.05",
+             "--out", str(d))
+    assert r.returncode == 3, r.stderr
+    assert "Traceback" not in r.stderr
+    s = json.loads((d / "summary.json").read_text())
+    assert s["status"] == "failed" and "step" in s["reason"]
+    with np.load(d / "checkpoint.npz") as z:
+        meta = json.loads(str(z["meta"]))
+        assert np.isfinite(z["pos"]).all() and np.isfinite(z["vel"]).all()
+    assert meta["sim"]["t"] <= s["t_end_s"]  # the last good state, at or before the failing step
+    assert (d / "vtu" / "failed.vtu").is_file()
