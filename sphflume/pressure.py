@@ -129,7 +129,10 @@ class PressureSolver:
     def _build(self, A):
         import pyamg
         t0 = time.perf_counter()
-        self._ml = pyamg.smoothed_aggregation_solver(A, symmetry="symmetric", max_coarse=500)
+        # splu, not the default pinv: pinv takes a dense SVD of the coarsest level (up to
+        # 500 x 500, ~0.1 s) at the first solve after every build
+        self._ml = pyamg.smoothed_aggregation_solver(A, symmetry="symmetric", max_coarse=500,
+                                                     coarse_solver="splu")
         self._M = self._ml.aspreconditioner(cycle="V")
         self._n = A.shape[0]
         self._age = 0
