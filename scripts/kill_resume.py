@@ -14,7 +14,7 @@ import tempfile
 import time
 from pathlib import Path
 
-CASE = ["cases/laminar-d010.toml", "--set", "numerics.dx=0.02", "--set", "flume.length=1.0",
+CASE = ["cases/laminar-d010.toml", "--set", "numerics.dx=0.0125", "--set", "flume.length=1.0",
         "--set", "run.t_end=0.6", "--set", "output.interval=0.2", "--set",
         "output.checkpoint_interval=0.1", "--set", "output.average_window=0.3", "--quiet"]
 

@@ -20,8 +20,13 @@ class CaseError(ValueError):
     """Bad input: names the field, its value, and what is allowed."""
 
     def __init__(self, key, value, allowed):
+        # one line whatever the input holds: odd keys are quoted, long values cut
+        key = key if key.isprintable() else repr(key)
+        text = repr(value)
+        text = text if len(text) <= 80 else text[:77] + "..."
+        allowed = "".join(c if c.isprintable() else repr(c)[1:-1] for c in str(allowed))
         self.key, self.value, self.allowed = key, value, allowed
-        super().__init__(f"{key} = {value!r}: {allowed}")
+        super().__init__(f"{key} = {text}: {allowed}")
 
 
 def F(default, doc, unit="", lo=None, hi=None, choices=None, lo_open=False, kind=None):
@@ -369,9 +374,9 @@ def resolve(c):
     fl, flow, num = c.flume, c.flow, c.numerics
     if flow.depth >= fl.height:
         raise CaseError("flow.depth", flow.depth, f"must be below flume.height = {fl.height:g} m")
-    if flow.depth / num.dx < 4:
-        raise CaseError("numerics.dx", num.dx, f"must give at least 4 particles across "
-                        f"flow.depth = {flow.depth:g} m (dx <= {flow.depth / 4:g})")
+    if flow.depth / num.dx < 8 - 1e-9:
+        raise CaseError("numerics.dx", num.dx, f"must give at least 8 particles across "
+                        f"flow.depth = {flow.depth:g} m (dx <= {flow.depth / 8:g})")
     u = flow.feed_velocity
     length = fl.length
     if fl.type == "channel":
@@ -399,6 +404,12 @@ def resolve(c):
         window = min(0.2 * c.run.t_end, 5.0)
     if window > c.run.t_end:
         raise CaseError("output.average_window", window,
+                        f"must not exceed run.t_end = {c.run.t_end:g} s")
+    if c.output.interval > c.run.t_end:
+        raise CaseError("output.interval", c.output.interval,
+                        f"must not exceed run.t_end = {c.run.t_end:g} s")
+    if c.output.checkpoint_interval is not None and c.output.checkpoint_interval > c.run.t_end:
+        raise CaseError("output.checkpoint_interval", c.output.checkpoint_interval,
                         f"must not exceed run.t_end = {c.run.t_end:g} s")
     buffer = c.outflow.buffer if c.outflow.buffer is not None else 3 * c.h
     if buffer <= 2 * c.h:

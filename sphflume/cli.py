@@ -12,6 +12,7 @@ from .case import CaseError, field_table, load, warnings_for
 
 class _Parser(argparse.ArgumentParser):
     def error(self, message):  # one line, exit 2, no usage dump
+        message = "".join(c if c.isprintable() else repr(c)[1:-1] for c in message)
         print(f"sphflume: error: {message}", file=sys.stderr)
         sys.exit(2)
 

@@ -14,7 +14,7 @@ from test_case import ROOT
 def flume(tmp_path_factory):
     out = tmp_path_factory.mktemp("flume")
     c = C.load(ROOT / "cases" / "laminar-d010.toml",
-               ["numerics.dx=0.02", "flume.length=1.0", "output.section=0.6", "run.t_end=4.0",
+               ["numerics.dx=0.0125", "flume.length=1.0", "output.section=0.6", "run.t_end=4.0",
                 "output.average_window=1.0", "output.interval=1.0"])
     return run(c, out, quiet=True), out, c
 

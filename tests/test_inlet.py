@@ -15,7 +15,7 @@ from conftest import lattice
 
 def _case(**over):
     base = {"flume": {"slope": 4e-4, "length": 1.0}, "fluid": {"nu": 1e-4},
-            "numerics": {"dx": 0.02}, "inflow": {"treatment": "buffer"}}
+            "numerics": {"dx": 0.0125}, "inflow": {"treatment": "buffer"}}
     for k, v in over.items():
         base.setdefault(k, {}).update(v)
     return C.from_dict(base)
@@ -26,7 +26,7 @@ def test_buffer_is_three_columns_as_deep_as_the_water():
     P, info = build(c)
     inlet = P.pos[P.kind == INLET]
     assert inlet.shape[0] == 3 * info["n_rows"]
-    assert np.allclose(sorted(set(np.round(inlet[:, 0] / 0.02, 6))), [-2.5, -1.5, -0.5])
+    assert np.allclose(sorted(set(np.round(inlet[:, 0] / 0.0125, 6))), [-2.5, -1.5, -0.5])
     assert inlet[:, 1].max() < 0.1  # no rows above the water: no wall at the surface
 
 

@@ -13,7 +13,7 @@ import time
 import numpy as np
 import pytest
 
-CASE = ["cases/laminar-d010.toml", "--set", "numerics.dx=0.02", "--set", "flume.length=1.0",
+CASE = ["cases/laminar-d010.toml", "--set", "numerics.dx=0.0125", "--set", "flume.length=1.0",
         "--set", "run.t_end=0.6", "--set", "output.interval=0.2", "--set",
         "output.checkpoint_interval=0.1", "--set", "output.average_window=0.3", "--quiet"]
 ENV = dict(os.environ, OPENBLAS_NUM_THREADS="1")
@@ -79,12 +79,12 @@ def test_killed_run_resumes_to_the_same_state(reference, tmp_path):
 
 def test_an_existing_run_is_not_overwritten(reference, tmp_path):
     d = tmp_path / "twice"
-    assert _cli("run", *CASE, "--set", "run.t_end=0.05", "--set", "output.average_window=0.02", "--out", str(d)).returncode == 0
+    assert _cli("run", *CASE, "--set", "run.t_end=0.05", "--set", "output.average_window=0.02", "--set", "output.interval=0.05", "--set", "output.checkpoint_interval=0.05", "--out", str(d)).returncode == 0
     before = (d / "summary.json").read_text()
-    r = _cli("run", *CASE, "--set", "run.t_end=0.05", "--set", "output.average_window=0.02", "--out", str(d))
+    r = _cli("run", *CASE, "--set", "run.t_end=0.05", "--set", "output.average_window=0.02", "--set", "output.interval=0.05", "--set", "output.checkpoint_interval=0.05", "--out", str(d))
     assert r.returncode == 2 and "--force" in r.stderr and "Traceback" not in r.stderr
     assert (d / "summary.json").read_text() == before
-    assert _cli("run", *CASE, "--set", "run.t_end=0.05", "--set", "output.average_window=0.02", "--out", str(d), "--force").returncode == 0
+    assert _cli("run", *CASE, "--set", "run.t_end=0.05", "--set", "output.average_window=0.02", "--set", "output.interval=0.05", "--set", "output.checkpoint_interval=0.05", "--out", str(d), "--force").returncode == 0
 
 
 def test_resume_of_a_folder_without_checkpoint_is_bad_input(tmp_path):
