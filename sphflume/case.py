@@ -95,6 +95,9 @@ class Numerics:
     cfl: float = F(0.25, "CFL number of the adaptive step, dt <= cfl h / |u|max", "-", lo=0.0,
                    hi=1.0, lo_open=True)
     dt_max: float = F(2e-3, "largest adaptive step", "s", lo=0.0, lo_open=True)
+    leak: str = F("stop", "fluid that crosses the bed or a wall, or leaves the domain: 'stop' "
+                  "(a fatal health condition, exit 3) or 'count' (removed, counted as "
+                  "particles_lost)", choices=("stop", "count"))
     dt_min: float = F(1e-7, "an adaptive step below this is a failure", "s", lo=0.0, lo_open=True)
     position_update: str = F("symplectic", "particle positions: 'trapezoidal' (eq. 10, r += (u_t + "
                              "u_t+1)/2 dt; amplifies surface waves) or 'symplectic' (r += u_t+1 dt)",

@@ -47,6 +47,13 @@ def main(argv=None):
             print(f"sphflume: bad input: resume = {args.dir!r}: not a run folder with a "
                   "checkpoint (needs case.toml and checkpoint.npz)", file=sys.stderr)
             return 2
+        try:
+            import json
+            if json.loads((d / "summary.json").read_text()).get("status") == "finished":
+                print(f"sphflume: {d}/ holds a finished run; nothing to resume")
+                return 0
+        except (OSError, ValueError):
+            pass  # no or unreadable summary: the checkpoint decides
         args.case, args.set, args.out, args.force = str(d / "case.toml"), [], str(d), False
     try:
         case = load(args.case, args.set)

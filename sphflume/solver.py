@@ -220,20 +220,46 @@ class Simulation:
         self._health()
         return dt
 
+    def _fatal(self, condition, mask):
+        """Stop the run: the condition, the step, the time, and the first few particles."""
+        P = self.parts
+        idx = np.flatnonzero(mask)[:3]
+        where = ", ".join(f"id {int(P.pid[i])} at ({P.pos[i, 0]:.4g}, {P.pos[i, 1]:.4g}) m"
+                          for i in idx)
+        raise SimulationError(f"{condition} at step {self.step_no}, t = {self.t:.6g} s: "
+                              f"{int(mask.sum())} particle(s), {where}")
+
     def _remove_escaped(self):
-        """Fluid thrown out of the computational box (over a wall, past the bed's end)
-        is removed and counted as lost, so that it cannot stretch the cell grid."""
+        """Fluid that crossed the bed or a wall (a leak) or left the computational box
+        (thrown over a wall, past the end of the bed) stops the run, or, with
+        numerics.leak = 'count', is removed and counted as lost (so that it cannot
+        stretch the cell grid)."""
         P, info = self.parts, self.info
         k = P.kind
         x, y = P.pos[:, 0], P.pos[:, 1]
+        fl = (k == FLUID) | (k == OUTFLOW)
         top = info["surface"] + self.case.flume.height
-        out = ((k == FLUID) | (k == OUTFLOW)) & (
-            (x < info["x_min"] - 2 * self.h) | (x > info["x_max"] + 2 * self.h)
-            | (y > top) | (y < info["y_min"] - 2 * self.h))
-        n = int(out.sum())
-        if n:
-            P.remove(out)
-            self.lost += n
+        out = fl & ((x < info["x_min"] - 2 * self.h) | (x > info["x_max"] + 2 * self.h)
+                    | (y > top) | (y < info["y_min"] - 2 * self.h))
+        # through the bed: below the wall row's centre line (the bed line - dx/2)
+        leak = fl & ~out & (y < np.interp(x, info["poly"][:, 0], info["poly"][:, 1])
+                            - 0.5 * self.dx)
+        if self.case.flume.type == "tank":
+            leak |= fl & ~out & ((x < -0.5 * self.dx)
+                                 | (x > self.case.flume.length + 0.5 * self.dx))
+        elif self.piston is not None:
+            # behind the inflow (through the piston's wall column)
+            xf = P.pos[self.piston.front[0], 0]
+            leak |= fl & ~out & (x < xf - 0.5 * self.dx) & (y < info["surface"])
+        bad = out | leak
+        if not bad.any():
+            return
+        if self.case.numerics.leak == "stop":
+            if leak.any():
+                self._fatal("leak: fluid crossed the bed or a wall", leak)
+            self._fatal("fluid left the computational domain", out)
+        P.remove(bad)
+        self.lost += int(bad.sum())
 
     def _kernel_fill(self, nb, vol):
         """sum_b V_b W_ab + V_a W(0) with lattice volumes: 1 in a full kernel, 0.94 for a
@@ -281,12 +307,19 @@ class Simulation:
         return self.rho0 * np.maximum(gn, 0.0) * 0.5 * self.dx
 
     def _health(self):
+        """Every step: NaN/inf in the state, and the particle accounting (created by the
+        inflow, deleted at the outflow, lost, in the domain) must balance exactly."""
         P = self.parts
         bad = ~np.isfinite(P.pos).all(1) | ~np.isfinite(P.vel).all(1) | ~np.isfinite(P.p)
         if bad.any():
-            ids = P.pid[bad][:5]
-            raise SimulationError(f"NaN/inf in the particle state at step {self.step_no}, "
-                                  f"t = {self.t:.4f} s, particle ids {ids.tolist()}")
+            self._fatal("NaN/inf in the particle state", bad)
+        acc = self.accounting()
+        if acc["particle_balance"] != 0:
+            raise SimulationError(
+                f"particle accounting broken at step {self.step_no}, t = {self.t:.6g} s: "
+                f"initial {acc['particles_initial']} + created {acc['particles_created']} - "
+                f"deleted {acc['particles_deleted']} - lost {acc['particles_lost']} != "
+                f"{acc['particles_now']} in the domain")
 
     # accounting -------------------------------------------------------
     def accounting(self):

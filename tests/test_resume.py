@@ -106,3 +106,25 @@ def test_an_unstable_run_stops_with_exit_3_and_a_good_checkpoint(tmp_path):
         assert np.isfinite(z["pos"]).all() and np.isfinite(z["vel"]).all()
     assert meta["sim"]["t"] <= s["t_end_s"]  # the last good state, at or before the failing step
     assert (d / "vtu" / "failed.vtu").is_file()
+
+
+def test_a_leak_through_the_bed_is_fatal_or_counted():
+    from sphflume import case as C
+    from sphflume.particles import FLUID
+    from sphflume.solver import Simulation, SimulationError
+
+    over = [a for a in CASE[1:] if a != "--set" and a != "--quiet"]
+    c = C.load(CASE[0], over)
+    sim = Simulation(c)
+    f = np.flatnonzero(sim.parts.kind == FLUID)
+    i = f[np.argmin(sim.parts.pos[f, 1])]  # a bed-row particle
+    sim.parts.pos[i, 1] = -0.02  # below the wall row: through the bed
+    pid = int(sim.parts.pid[i])
+    with pytest.raises(SimulationError, match=rf"leak.*step 0.*id {pid} at"):
+        sim._remove_escaped()
+    c2 = C.load(CASE[0], over + ["numerics.leak=count"])
+    sim = Simulation(c2)
+    sim.parts.pos[i, 1] = -0.02
+    sim.step()
+    acc = sim.accounting()
+    assert acc["particles_lost"] == 1 and acc["particle_balance"] == 0
