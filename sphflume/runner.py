@@ -92,6 +92,10 @@ def run(case, out_dir=None, quiet=False, progress=True, resume=False, force=Fals
         out.mkdir(parents=True, exist_ok=True)
     (out / "vtu").mkdir(exist_ok=True)
     (out / "snapshots").mkdir(exist_ok=True)
+    for folder in (out, out / "vtu", out / "snapshots"):  # temporaries of a killed write
+        for f in folder.glob(".*"):
+            if f.is_file():
+                f.unlink()
     if not resume:
         output.write_text(out / "case.toml", tomli_w.dumps(case.to_dict()))
     sim = Simulation(case)

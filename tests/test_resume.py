@@ -128,3 +128,22 @@ def test_a_leak_through_the_bed_is_fatal_or_counted():
     sim.step()
     acc = sim.accounting()
     assert acc["particles_lost"] == 1 and acc["particle_balance"] == 0
+
+
+def test_a_kill_while_writing_leaves_only_complete_files(tmp_path):
+    """Output at every step, so that the kill most likely lands inside a write."""
+    d = tmp_path / "writing"
+    args = [*CASE, "--set", "output.interval=0.002", "--set", "run.t_end=2.0", "--set",
+            "output.average_window=0.1", "--out", str(d)]
+    p = subprocess.Popen([sys.executable, "-m", "sphflume.cli", "run", *args], env=ENV,
+                         stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    t0 = time.time()
+    while len(list((d / "vtu").glob("*.vtu"))) < 5 and p.poll() is None and time.time() - t0 < 300:
+        time.sleep(0.1)
+    time.sleep(random.Random().uniform(0.0, 1.0))
+    p.send_signal(signal.SIGKILL)
+    p.wait()
+    _all_readable(d)
+    # temporaries of the interrupted write may remain; they are hidden and never listed
+    listed = set(re.findall(r'file="([^"]+)"', (d / "particles.pvd").read_text()))
+    assert all(not f.startswith(".") for f in listed)
