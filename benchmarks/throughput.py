@@ -11,6 +11,7 @@ import argparse
 import cProfile
 import os
 import pstats
+import tempfile
 import time
 
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
@@ -19,6 +20,7 @@ import numba  # noqa: E402
 from threadpoolctl import threadpool_limits  # noqa: E402
 
 from sphflume import case as C  # noqa: E402
+from sphflume import checkpoint  # noqa: E402
 from sphflume.solver import Simulation  # noqa: E402
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
@@ -31,6 +33,18 @@ def bench(dx, steps, warmup, threads, profile, overrides):
         sim.step()
     it0, n0 = sim.ppe.total_iterations, sim.ppe.solves
     ps = 0
+    # the health watch (leak/escape check and NaN/accounting check) runs inside step();
+    # time it there, and one checkpoint write, to state their share
+    health = [0.0]
+
+    def timed(f):
+        def g(*a, **k):
+            t = time.perf_counter()
+            r = f(*a, **k)
+            health[0] += time.perf_counter() - t
+            return r
+        return g
+    sim._health, sim._remove_escaped = timed(sim._health), timed(sim._remove_escaped)
     prof = cProfile.Profile() if profile else None
     t0 = time.perf_counter()
     if prof:
@@ -45,6 +59,13 @@ def bench(dx, steps, warmup, threads, profile, overrides):
     print(f"case=laminar-d010@dx={dx} particles={sim.n_active} steps={steps} wall_s={wall:.2f} "
           f"particle_steps_per_s={ps / wall:.0f} ppe_iters={iters:.1f} dt={sim.dt:.2e} "
           f"threads={threads} ppe_tol={c.pressure.tol:g} openblas_threads=1", flush=True)
+    with tempfile.TemporaryDirectory() as tmp:
+        t = time.perf_counter()
+        checkpoint.save(os.path.join(tmp, "checkpoint.npz"), sim, {})
+        ck = time.perf_counter() - t
+    per_ckpt = c.output.interval / sim.dt  # steps between checkpoints at the default interval
+    print(f"overhead: health_watch_share={health[0] / wall:.4f} checkpoint_ms={ck * 1e3:.1f} "
+          f"checkpoint_share={ck / (per_ckpt * wall / steps):.5f}", flush=True)
     if prof:
         pstats.Stats(prof).sort_stats("tottime").print_stats(12)
 

@@ -443,6 +443,8 @@ def load(path, overrides=()):
         raise CaseError("case file", str(path), "no such file")
     try:
         data = tomllib.loads(p.read_text())
+    except OSError as e:
+        raise CaseError("case file", str(path), f"cannot be read ({e.strerror})") from None
     except (tomllib.TOMLDecodeError, UnicodeDecodeError) as e:
         raise CaseError("case file", str(path), f"is not valid TOML ({e})") from None
     data = apply_overrides(data, overrides)

@@ -166,8 +166,10 @@ def run(case, out_dir=None, quiet=False, progress=True, resume=False, force=Fals
             sampler.maybe_sample(sim)
             if bar is not None and (sim.step_no % 10 == 0):
                 bar.n = min(sim.t, case.run.t_end)
-                bar.set_postfix_str(f"dt={dt:.2e} N={sim.n_active} ppe={sim.ppe.last_iterations}",
-                                    refresh=True)
+                a = sim.accounting()
+                bar.set_postfix_str(f"dt={dt:.2e} N={sim.n_active} ppe={sim.ppe.last_iterations} "
+                                    f"in={a['particles_created']} out={a['particles_deleted']} "
+                                    f"lost={a['particles_lost']}", refresh=True)
     except KeyboardInterrupt:
         status, reason = "interrupted", "Ctrl-C"
     except Exception as e:  # numerical failure: keep what we have, report it
