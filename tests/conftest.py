@@ -43,3 +43,15 @@ def cloud():
 @pytest.fixture
 def jittered():
     return Cloud(jitter=0.1, seed=3)
+
+
+def channel_case(base_extra=None, **over):
+    """A small validated channel case: S0 = 4e-4, nu = 1e-4, 1 m, dx = 0.01, with
+    section tables merged over it."""
+    from sphflume import case as C
+    base = {"flume": {"slope": 4e-4, "length": 1.0}, "fluid": {"nu": 1e-4},
+            "numerics": {"dx": 0.01}}
+    for extra in (base_extra or {}, over):
+        for k, v in extra.items():
+            base.setdefault(k, {}).update(v)
+    return C.from_dict(base)

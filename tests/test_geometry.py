@@ -2,15 +2,12 @@ import numpy as np
 
 from sphflume import case as C
 from sphflume.geometry import bed_height, build
+from conftest import channel_case
 from sphflume.particles import DUMMY, FLUID, INFLOW_DUMMY, INFLOW_WALL, OUTFLOW, WALL
 
 
 def _case(**over):
-    base = {"flume": {"slope": 4e-4, "length": 1.0}, "fluid": {"nu": 1e-4},
-            "numerics": {"dx": 0.01}}
-    for k, v in over.items():
-        base.setdefault(k, {}).update(v)
-    return C.from_dict(base)
+    return channel_case(**over)
 
 
 def test_flat_channel_layers_and_piston():

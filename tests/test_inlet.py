@@ -10,15 +10,11 @@ from sphflume.neighbours import find_neighbours
 from sphflume.particles import FLUID, INLET, WALL
 from sphflume.solver import Simulation
 
-from conftest import lattice
+from conftest import channel_case, lattice
 
 
 def _case(**over):
-    base = {"flume": {"slope": 4e-4, "length": 1.0}, "fluid": {"nu": 1e-4},
-            "numerics": {"dx": 0.0125}, "inflow": {"treatment": "buffer"}}
-    for k, v in over.items():
-        base.setdefault(k, {}).update(v)
-    return C.from_dict(base)
+    return channel_case({"numerics": {"dx": 0.0125}, "inflow": {"treatment": "buffer"}}, **over)
 
 
 def test_buffer_is_three_columns_as_deep_as_the_water():
