@@ -455,7 +455,9 @@ def load(path, overrides=()):
 def warnings_for(c):
     """Non-fatal remarks about a valid case (printed by the runner)."""
     out = []
-    if c.flume.type == "channel" and c.fluid.nu > 0 and c.flow.feed_velocity > 0:
+    # a developed inflow has no development zone
+    if (c.flume.type == "channel" and c.fluid.nu > 0 and c.flow.feed_velocity > 0
+            and c.flow.inflow_profile == "uniform"):
         ldev = development_length(c.flow.depth, c.flow.feed_velocity, c.fluid.nu)
         if c.output.section < ldev:
             out.append(f"output.section = {c.output.section:g} m lies inside the estimated "

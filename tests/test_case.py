@@ -72,3 +72,11 @@ def test_cli_bad_input_is_one_line_exit_2(tmp_path):
 def test_readme_documents_every_field():
     readme = (ROOT / "README.md").read_text()
     assert C.field_table() in readme, "README field table is stale: paste `sphflume fields`"
+
+
+def test_development_warning_only_for_a_uniform_inflow():
+    short = ["output.section=1.0", "flume.length=2.0"]
+    c = C.load(ROOT / "cases" / "laminar-d010.toml", short)
+    assert any("development zone" in w for w in C.warnings_for(c))
+    c = C.load(ROOT / "cases" / "laminar-d010-developed.toml", short)
+    assert not C.warnings_for(c)
