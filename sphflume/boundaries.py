@@ -9,8 +9,8 @@ from .particles import FLUID, OUTFLOW
 def row_means(y, yb, dx, values):
     """Means of each array in `values` over rows of height dx above the bed level yb
     (row 0 is the first fluid row); an empty row takes the value of the row below
-    (the first non-empty one for the lowest). Returns (row index per sample's bin
-    count, list of per-row means)."""
+    (the first non-empty one for the lowest). Returns (mask of the rows that hold
+    samples, list of per-row means)."""
     bins = np.floor((y - yb) / dx).astype(int)
     nbin = max(int(bins.max()), 0) + 1
     bins = np.clip(bins, 0, nbin - 1)

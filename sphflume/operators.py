@@ -13,6 +13,12 @@ from .particles import DUMMY, FLUID, INFLOW_DUMMY, INFLOW_WALL, INLET, OUTFLOW, 
 ETA2 = 0.01  # eta^2 / h^2 in eqs. (18)-(19): keeps r -> 0 finite
 
 
+@njit(cache=True, inline="always")
+def _flowing(k):
+    """Fluid, outflow and inlet particles: those that carry the flow's velocity."""
+    return k == FLUID or k == OUTFLOW or k == INLET
+
+
 @njit(cache=True, parallel=True)
 def geometry(indptr, jj, rx, ry, fij, vol):
     """Position divergence div r (= 2 inside a 2D fluid, Lee et al. 2008), the
@@ -93,7 +99,7 @@ def shepard_fluid_velocity(indptr, jj, wij, kind, vel, wall_vel, mode, n_boundar
         sw = 0.0
         for k in range(indptr[a], indptr[a + 1]):
             b = jj[k]
-            if kind[b] == FLUID or kind[b] == OUTFLOW or kind[b] == INLET:
+            if _flowing(kind[b]):
                 sx += vel[b, 0] * wij[k]
                 sy += vel[b, 1] * wij[k]
                 sw += wij[k]
@@ -140,7 +146,7 @@ def _velocity_gradient_sums(indptr, jj, rx, ry, fij, vol, vel, a, kind, fluid_on
     s = np.zeros(4)
     for k in range(indptr[a], indptr[a + 1]):
         b = jj[k]
-        if fluid_only and kind[b] != FLUID and kind[b] != OUTFLOW and kind[b] != INLET:
+        if fluid_only and not _flowing(kind[b]):
             continue
         cu = vol[b] * (vel[b, 0] - vel[a, 0]) * fij[k]
         cv = vol[b] * (vel[b, 1] - vel[a, 1]) * fij[k]
@@ -160,7 +166,7 @@ def wall_divergence(indptr, jj, rx, ry, fij, vol, L, vel, kind):
     n = indptr.shape[0] - 1
     out = np.zeros(n)
     for a in prange(n):
-        if kind[a] == FLUID or kind[a] == OUTFLOW or kind[a] == INLET:
+        if _flowing(kind[a]):
             continue
         s = _velocity_gradient_sums(indptr, jj, rx, ry, fij, vol, vel, a, kind, True)
         out[a] = s[0] * L[a, 0] + s[1] * L[a, 1] + s[2] * L[a, 2] + s[3] * L[a, 3]

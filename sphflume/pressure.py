@@ -129,14 +129,14 @@ class PressureSolver:
     def _build(self, A):
         import pyamg
         t0 = time.perf_counter()
-        # splu, not the default pinv: pinv takes a dense SVD of the coarsest level (up to
-        # 500 x 500, ~0.1 s) at the first solve after every build
         # pyamg estimates spectral radii from numpy's global random generator: seed it
         # for the build, so the hierarchy is a function of A alone (a resumed run then
         # rebuilds it bit for bit), and give the caller's generator state back
         state = np.random.get_state()
         np.random.seed(20150101)
         try:
+            # coarse level by splu, not the default pinv: pinv takes a dense SVD of the
+            # coarsest level (up to 500 x 500, ~0.1 s) at the first solve after each build
             self._ml = pyamg.smoothed_aggregation_solver(A, symmetry="symmetric",
                                                          max_coarse=500, coarse_solver="splu")
         finally:

@@ -56,6 +56,15 @@ class ProfileSampler:
             self.n += 1
             self.next_t = sim.t + self.case.output.average_every
 
+    def state(self):
+        """The accumulators, for a checkpoint (JSON: floats round-trip exactly)."""
+        return dict(sum=self.sum.tolist(), sum_p=self.sum_p.tolist(), n=self.n,
+                    next_t=self.next_t)
+
+    def restore(self, s):
+        self.sum, self.sum_p = np.array(s["sum"]), np.array(s["sum_p"])
+        self.n, self.next_t = s["n"], s["next_t"]
+
     def mean(self):
         if self.n == 0:
             return None
@@ -105,9 +114,7 @@ def run(case, out_dir=None, quiet=False, progress=True, resume=False, force=Fals
     if resume:
         st = checkpoint.load(out / "checkpoint.npz", sim)
         st["resumed"] += 1
-        sampler.__dict__.update(sum=np.array(st["sampler"]["sum"]),
-                                sum_p=np.array(st["sampler"]["sum_p"]),
-                                n=st["sampler"]["n"], next_t=st["sampler"]["next_t"])
+        sampler.restore(st["sampler"])
     ckpt_every = case.output.checkpoint_interval or case.output.interval
     summary = dict(case=case.case.name, status="running", output_dir=str(out))
     output.write_json(out / "summary.json", summary)
@@ -144,8 +151,7 @@ def run(case, out_dir=None, quiet=False, progress=True, resume=False, force=Fals
         st["n_out"] += 1
 
     def save_checkpoint():
-        st["sampler"] = dict(sum=sampler.sum.tolist(), sum_p=sampler.sum_p.tolist(),
-                             n=sampler.n, next_t=sampler.next_t)
+        st["sampler"] = sampler.state()
         st["wall_before"] = wall_before + time.perf_counter() - t0
         checkpoint.save(out / "checkpoint.npz", sim, st)
 

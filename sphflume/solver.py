@@ -136,8 +136,7 @@ class Simulation:
         role[solved & ~surf] = UNKNOWN
         open_bc = (kind == OUTFLOW) | (kind == INLET)
         if self.piston is not None and self.piston.buffer:
-            self.piston.prescribe_pressure(P, self.hydrostatic_pressure() if pc.hydrostatic
-                                           else np.zeros(P.n), self.h)
+            self.piston.prescribe_pressure(P, np.zeros(P.n) if ph is None else ph, self.h)
         role[(solved & surf & ~dry) | open_bc] = DIRICHLET
         pval = np.where(open_bc, P.p, self.surface_pressure(normal))
         if ph is not None:
@@ -242,15 +241,14 @@ class Simulation:
         out = fl & ((x < info["x_min"] - 2 * self.h) | (x > info["x_max"] + 2 * self.h)
                     | (y > top) | (y < info["y_min"] - 2 * self.h))
         # through the bed: below the wall row's centre line (the bed line - dx/2)
-        leak = fl & ~out & (y < np.interp(x, info["poly"][:, 0], info["poly"][:, 1])
-                            - 0.5 * self.dx)
+        through = y < np.interp(x, info["poly"][:, 0], info["poly"][:, 1]) - 0.5 * self.dx
         if self.case.flume.type == "tank":
-            leak |= fl & ~out & ((x < -0.5 * self.dx)
-                                 | (x > self.case.flume.length + 0.5 * self.dx))
+            through |= (x < -0.5 * self.dx) | (x > self.case.flume.length + 0.5 * self.dx)
         elif self.piston is not None:
             # behind the inflow (through the piston's wall column)
             xf = P.pos[self.piston.front[0], 0]
-            leak |= fl & ~out & (x < xf - 0.5 * self.dx) & (y < info["surface"])
+            through |= (x < xf - 0.5 * self.dx) & (y < info["surface"])
+        leak = fl & ~out & through
         bad = out | leak
         if not bad.any():
             return
