@@ -15,7 +15,9 @@ from .particles import KIND_NAMES
 def atomic_write(path, writer, suffix=""):
     """Call writer(tmp_path), then rename tmp_path onto path."""
     path = Path(path)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix="." + path.name, suffix=suffix)
+    # hidden and ending in .tmp: a temporary left by a kill never looks like an output
+    # (readers, globs for *.npz / *.vtu); the writers are given their format explicitly
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix="." + path.name, suffix=suffix + ".tmp")
     os.close(fd)
     try:
         writer(tmp)
