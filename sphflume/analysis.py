@@ -93,3 +93,34 @@ def grid_points(x0, x1, y0, y1, spacing):
     ys = np.arange(y0 + spacing / 2, y1, spacing)
     X, Y = np.meshgrid(xs, ys)
     return np.column_stack([X.ravel(), Y.ravel()]), X.shape
+
+
+def power_law_profile(y, depth, u_max, m=6.0):
+    """Eq. (21): U / U_max = (y/d)^(1/m); m = 6 for a smooth bed (Cheng 2007)."""
+    eta = np.clip(np.asarray(y, float) / depth, 0.0, 1.0)
+    return u_max * eta ** (1.0 / m)
+
+
+def fit_power_law(y, u, depth, u_max=None):
+    """Least-squares index m of eq. (21) for a computed profile (the paper's Fig. 7):
+    minimises sum (u/U_max - (y/d)^(1/m))^2 over m in [1, 50], with U_max the
+    profile's largest value unless given."""
+    from scipy.optimize import minimize_scalar
+    y, u = np.asarray(y, float), np.asarray(u, float)
+    ok = np.isfinite(u) & (y > 0)
+    y, u = y[ok], u[ok]
+    umax = float(u.max()) if u_max is None else float(u_max)
+    eta = np.clip(y / depth, 1e-12, 1.0)
+
+    def cost(m):
+        return float(((u / umax - eta ** (1.0 / m)) ** 2).sum())
+    res = minimize_scalar(cost, bounds=(1.0, 50.0), method="bounded", options=dict(xatol=1e-4))
+    return float(res.x)
+
+
+def log_law_profile(y, u_star, nu, kappa=0.41, b=5.2):
+    """Smooth-wall law of the wall in wall units: u+ = y+ in the viscous sublayer,
+    u+ = ln(y+)/kappa + B above the crossing of the two (y+ = 11.1 for kappa = 0.41,
+    B = 5.2), u* = sqrt(g d S0)."""
+    yp = np.maximum(np.asarray(y, float) * u_star / nu, 1e-12)
+    return u_star * np.maximum(np.minimum(yp, np.log(yp) / kappa + b), 0.0)

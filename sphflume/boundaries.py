@@ -1,9 +1,11 @@
-"""Inflow piston (particle melting, the paper's Fig. 1) and the open outflow."""
+"""Inflow piston (particle melting, the paper's Fig. 1), the open outflow, and the
+mirror bed (the paper's Appendix I)."""
 
 import numpy as np
+from numba import njit, prange
 
 from .case import developed_shape
-from .particles import FLUID, OUTFLOW
+from .particles import FLUID, INFLOW_DUMMY, INFLOW_WALL, INLET, OUTFLOW
 
 
 def row_means(y, yb, dx, values):
@@ -207,3 +209,98 @@ class Outflow:
         v[0] = max(v[0], 0.0)
         parts.vel[out, 1] = v[bo]
         parts.p[out] = p[bo]
+
+
+@njit(cache=True, parallel=True)
+def reflect_across_polyline(pos, cand, poly, reach):
+    """For each particle cand[i]: the nearest segment of the polyline (fluid on its
+    left), the signed distance s to that segment's line and the reflection
+    r - 2 s n across it. Returns (keep: 0 <= s < reach, mirrored positions, unit
+    normals n pointing into the fluid)."""
+    n = cand.shape[0]
+    keep = np.zeros(n, np.bool_)
+    out = np.empty((n, 2))
+    nrm = np.empty((n, 2))
+    nseg = poly.shape[0] - 1
+    for i in prange(n):
+        x = pos[cand[i], 0]
+        y = pos[cand[i], 1]
+        best = np.inf
+        bs = 0
+        for s in range(nseg):
+            ax, ay = poly[s, 0], poly[s, 1]
+            tx, ty = poly[s + 1, 0] - ax, poly[s + 1, 1] - ay
+            ln = np.sqrt(tx * tx + ty * ty)
+            tx /= ln
+            ty /= ln
+            t = min(max((x - ax) * tx + (y - ay) * ty, 0.0), ln)
+            dx = x - ax - t * tx
+            dy = y - ay - t * ty
+            d2 = dx * dx + dy * dy
+            if d2 < best:
+                best = d2
+                bs = s
+        ax, ay = poly[bs, 0], poly[bs, 1]
+        tx, ty = poly[bs + 1, 0] - ax, poly[bs + 1, 1] - ay
+        ln = np.sqrt(tx * tx + ty * ty)
+        nx, ny = -ty / ln, tx / ln
+        sd = (x - ax) * nx + (y - ay) * ny
+        nrm[i, 0] = nx
+        nrm[i, 1] = ny
+        out[i, 0] = x - 2.0 * sd * nx
+        out[i, 1] = y - 2.0 * sd * ny
+        keep[i] = sd >= 0.0 and sd < reach
+    return keep, out, nrm
+
+
+class MirrorBed:
+    """Mirror-particle bed (Cummins & Rudman 1999; the paper's Appendix I).
+
+    Every step the fluid, outflow and inflow particles within 2h of the bed are
+    reflected across the nearest bed segment. The ghosts (kind MIRROR, partner =
+    the particle reflected) take part in the density, every operator and the PPE:
+    velocity reflected (free slip: tangential kept, normal reversed) or, for
+    'mirror-noslip', reversed; density copied; pressure copied with the hydrostatic
+    increment rho0 g . (r_m - r) (so that dP/dn = rho0 g . n, dP'/dn = 0 for the
+    dynamic part). Reflection is an isometry, so a pair (a, mirror of b) couples
+    as (b, mirror of a) and the PPE matrix stays symmetric."""
+
+    SOURCES = (FLUID, OUTFLOW, INLET, INFLOW_WALL, INFLOW_DUMMY)
+
+    def __init__(self, info, case):
+        self.poly = np.ascontiguousarray(info["poly"], float)
+        self.reach = 2.0 * case.h
+        self.noslip = case.bed.treatment == "mirror-noslip"
+        self.idx = np.zeros(0, np.int64)
+        self.src = np.zeros(0, np.int64)
+        self.normal = np.zeros((0, 2))
+
+    def update(self, parts):
+        """Remake the ghosts from the particles' current positions and velocities."""
+        cand = np.flatnonzero(np.isin(parts.kind, self.SOURCES))
+        keep, mpos, nrm = reflect_across_polyline(parts.pos, cand, self.poly, self.reach)
+        self.src = cand[keep]
+        self.normal = nrm[keep]
+        self.idx = parts.set_mirrors(mpos[keep], np.zeros((self.src.size, 2)), self.src)
+        self.reflect_velocity(parts.vel)
+        return self.idx
+
+    def reflect_velocity(self, vel):
+        """Ghost velocities from their sources: R u (free slip) or -u (no-slip),
+        R = I - 2 n n^T."""
+        u = vel[self.src]
+        if self.noslip:
+            vel[self.idx] = -u
+            return
+        un = (u * self.normal).sum(1)
+        vel[self.idx] = u - 2.0 * un[:, None] * self.normal
+
+    def reflect_gradient(self, G):
+        """Velocity gradients (du/dx, du/dy, dv/dx, dv/dy) of the ghosts from their
+        sources': u_m(x) = R u(R x) gives R G R (free slip), u_m(x) = -u(R x) gives
+        -G R (no-slip)."""
+        n = self.normal
+        R = np.eye(2)[None] - 2.0 * n[:, :, None] * n[:, None, :]
+        g = G[self.src].reshape(-1, 2, 2)
+        g = -g @ R if self.noslip else R @ g @ R
+        G[self.idx] = g.reshape(-1, 4)

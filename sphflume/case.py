@@ -49,7 +49,8 @@ class Flume:
                   "'tank': closed box, walls on three sides", choices=("channel", "tank"))
     length: float | None = F(None, "length from the inflow threshold x_in = 0 to the outflow "
                              "x_out (channel) or between the walls (tank); default: the "
-                             "estimated laminar development length plus measured_length",
+                             "estimated development length (laminar, or turbulent with a "
+                             "turbulence model) plus measured_length",
                              "m", lo=0.0, hi=100.0, lo_open=True, kind=float)
     height: float = F(0.5, "height of the walls above the bed", "m", lo=0.0, hi=20.0, lo_open=True)
     slope: float = F(0.0, "bed slope S0 = tan(theta); enters as g = 9.81 (sin theta, -cos theta)",
@@ -71,7 +72,9 @@ class Fluid:
 class Flow:
     depth: float = F(0.1, "inflow depth d (tank: water depth)", "m", lo=0.0, lo_open=True)
     feed_velocity: float | None = F(None, "piston velocity U_feed (depth-averaged inflow); default: "
-                                    "the mean velocity of eq. (20), 2/3 U_max", "m/s", lo=0.0,
+                                    "the mean velocity of eq. (20), 2/3 U_max, or with a "
+                                    "turbulence model the depth mean of the smooth-wall log law, "
+                                    "u* [(ln(d u*/nu) - 1)/kappa + B], u* = sqrt(g d S0)", "m/s", lo=0.0,
                                     hi=50.0, kind=float)
     start: str = F("plug", "initial state: 'plug' (the flume full at depth d moving at U_feed, the "
                    "sane start, FLUME-NOTES), 'rest' (still water, piston ramped over ramp_time) "
@@ -155,11 +158,25 @@ class Pressure:
 
 @dataclass(frozen=True)
 class Bed:
-    treatment: str = F("dummy", "bed model: fixed wall + two dummy layers (Koshizuka et al. 1998)",
-                       choices=("dummy",))
+    treatment: str = F("dummy", "bed model: 'dummy' (a fixed wall row + two dummy rows at rest, "
+                       "Koshizuka et al. 1998; no-slip), 'mirror' (every step the particles within "
+                       "2h of the bed are reflected across it, Cummins & Rudman 1999, the paper's "
+                       "Appendix I: tangential velocity kept, free slip) or 'mirror-noslip' (the "
+                       "same ghosts with the velocity reversed: no-slip)",
+                       choices=("dummy", "mirror", "mirror-noslip"))
     wall_velocity: str = F("extrapolated", "velocity the wall particles present to the viscous "
                            "term: 'zero' (the paper) or 'extrapolated' (Adami et al. 2012: no-slip "
                            "on the bed line)", choices=("zero", "extrapolated"))
+
+
+@dataclass(frozen=True)
+class Turbulence:
+    model: str = F("none", "'none' (laminar: nu0 only) or 'sps' (sub-particle-scale stress, Gotoh "
+                   "et al. 2001, eqs. 3, 4, 17)", choices=("none", "sps"))
+    cs: float = F(0.1, "Smagorinsky constant Cs of eq. (4), nu_T = (Cs dx)^2 |S|", "-", lo=0.0,
+                  hi=1.0)
+    ci: float = F(0.0066, "Yoshizawa constant C_I of the SPS kinetic energy k = C_I dx^2 |S|^2 "
+                  "(the paper leaves k open; the value of DualSPHysics' SPS)", "-", lo=0.0, hi=1.0)
 
 
 @dataclass(frozen=True)
@@ -218,8 +235,10 @@ class Output:
 
 
 SECTIONS = {"case": CaseInfo, "flume": Flume, "fluid": Fluid, "flow": Flow, "numerics": Numerics,
-            "pressure": Pressure, "bed": Bed, "inflow": Inflow, "outflow": Outflow, "run": Run,
-            "output": Output}
+            "pressure": Pressure, "bed": Bed, "turbulence": Turbulence, "inflow": Inflow,
+            "outflow": Outflow, "run": Run, "output": Output}
+KAPPA = 0.41  # von Karman constant of the smooth-wall log law
+LOG_B = 5.2  # its additive constant (5.0-5.3 in the literature)
 
 
 @dataclass(frozen=True)
@@ -231,6 +250,7 @@ class Case:
     numerics: Numerics
     pressure: Pressure
     bed: Bed
+    turbulence: Turbulence
     inflow: Inflow
     outflow: Outflow
     run: Run
@@ -255,6 +275,22 @@ class Case:
         """U_max = g S0 d^2 / (2 nu0) of eq. (20)."""
         return self.fluid.gravity * self.flume.slope * self.flow.depth ** 2 / (2 * self.fluid.nu)
 
+    @property
+    def turbulent(self):
+        return self.turbulence.model != "none"
+
+    @property
+    def u_star(self):
+        """Shear velocity of uniform flow, u* = sqrt(g d S0)."""
+        return math.sqrt(max(self.fluid.gravity * self.flow.depth * self.flume.slope, 0.0))
+
+    def development_length(self, u_mean):
+        """Estimated development length from a uniform inflow: laminar (Durst et al.
+        2005) or, with a turbulence model, turbulent (see turbulent_development_length)."""
+        if self.turbulent:
+            return turbulent_development_length(self.flow.depth, u_mean, self.fluid.nu)
+        return development_length(self.flow.depth, u_mean, self.fluid.nu)
+
     def to_dict(self):
         return {k: {f.name: getattr(getattr(self, k), f.name)
                     for f in dataclasses.fields(SECTIONS[k])
@@ -276,6 +312,21 @@ def development_length(depth, u_mean, nu):
     H = 2 * depth
     re = u_mean * H / nu
     return H * (0.631 ** 1.6 + (0.0442 * re) ** 1.6) ** (1 / 1.6)
+
+
+def turbulent_development_length(depth, u_mean, nu):
+    """Turbulent development length, from the pipe-flow estimate L/D = 4.4 Re_D^(1/6)
+    (White, Fluid Mechanics, eq. 6.6) with the hydraulic diameter D = 4 d of a wide
+    open channel: about 150 d at Re ~ 1e5-1e6 (measured open-channel values,
+    e.g. Kirkgoz & Ardiclioglu 1997, are 50-100 d)."""
+    D = 4 * depth
+    return D * 4.4 * max(u_mean * D / nu, 1.0) ** (1 / 6)
+
+
+def log_law_mean(depth, u_star, nu):
+    """Depth mean of the smooth-wall log law u = u* [ln(y u*/nu)/kappa + B]:
+    u* [(ln(d u*/nu) - 1)/kappa + B]."""
+    return u_star * ((math.log(max(depth * u_star / nu, 1.0)) - 1.0) / KAPPA + LOG_B)
 
 
 def _allowed(f):
@@ -394,9 +445,9 @@ def resolve(c):
             raise CaseError("flow.feed_velocity", None, "must be given when flume.slope <= 0 "
                             "(eq. 20 needs a positive slope)")
         if u is None:
-            u = 2.0 / 3.0 * c.u_max
+            u = log_law_mean(flow.depth, c.u_star, c.fluid.nu) if c.turbulent else 2.0 / 3.0 * c.u_max
         if length is None:
-            length = development_length(flow.depth, max(u, 1e-12), c.fluid.nu) + fl.measured_length
+            length = c.development_length(max(u, 1e-12)) + fl.measured_length
             length = math.ceil(length / num.dx) * num.dx
         if length < 8 * c.h:
             raise CaseError("flume.length", length, f"must be at least 8 h = {8 * c.h:g} m")
@@ -465,10 +516,11 @@ def warnings_for(c):
     # a developed inflow has no development zone
     if (c.flume.type == "channel" and c.fluid.nu > 0 and c.flow.feed_velocity > 0
             and c.flow.inflow_profile == "uniform"):
-        ldev = development_length(c.flow.depth, c.flow.feed_velocity, c.fluid.nu)
+        ldev = c.development_length(c.flow.feed_velocity)
         if c.output.section < ldev:
+            src = "turbulent, 4.4 Re^(1/6) D" if c.turbulent else "Durst et al. 2005"
             out.append(f"output.section = {c.output.section:g} m lies inside the estimated "
-                       f"development zone ({ldev:.2f} m, Durst et al. 2005): the profile "
+                       f"development zone ({ldev:.2f} m, {src}): the profile "
                        "will not be developed")
     return out
 

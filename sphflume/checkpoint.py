@@ -17,7 +17,6 @@ import json
 import numpy as np
 
 from . import output
-from .particles import PARKED
 
 ARRAYS = ("pos", "vel", "p", "rho", "kind", "pid", "partner")
 FORMAT = 1
@@ -45,6 +44,7 @@ def save(path, sim, runner_state):
     meta = dict(format=FORMAT, sim=_scalars(sim), runner=runner_state)
     arrays = {k: getattr(sim.parts, k) for k in ARRAYS}
     arrays["surface"] = sim.surface
+    arrays["nu_t"] = sim.nu_t
 
     def w(p):
         buf = io.BytesIO()
@@ -64,6 +64,7 @@ def load(path, sim):
         for k in ARRAYS:
             setattr(P, k, z[k].copy())
         sim.surface = z["surface"].copy()
+        sim.nu_t = z["nu_t"].copy() if "nu_t" in z else np.zeros(P.n)
     s = meta["sim"]
     sim.t, sim.step_no, sim.dt, sim.acc_max = s["t"], s["step_no"], s["dt"], s["acc_max"]
     sim.n_fluid0, sim.lost = s["n_fluid0"], s["lost"]
@@ -85,8 +86,9 @@ def load(path, sim):
 
 def state_digest(parts):
     """SHA-256 of the particle state in a canonical order (ids sorted): positions,
-    velocities, pressures, densities and kinds of every particle in the domain."""
-    a = parts.kind != PARKED
+    velocities, pressures, densities and kinds of every particle in the domain
+    (mirror ghosts, remade every step, left out)."""
+    a = parts.physical()
     order = np.argsort(parts.pid[a], kind="stable")
     h = hashlib.sha256()
     for arr in (parts.pid[a], parts.kind[a].astype(np.int64), parts.pos[a], parts.vel[a],

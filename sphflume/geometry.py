@@ -1,5 +1,6 @@
 """Initial particle sets: the bed (and tank walls) as WALL + two DUMMY layers, the
-inflow piston, and the fluid lattice.
+inflow piston, and the fluid lattice. A mirror bed (bed.treatment 'mirror...') has no
+bed particles: its ghosts are made every step (boundaries.MirrorBed).
 
 The solid boundary is a polyline with the fluid on its left. Boundary particles
 are the lattice points (x, y) = ((i + 1/2) dx, (j + 1/2) dx) on the solid side
@@ -76,12 +77,18 @@ def build(case):
         solid |= (cand[:, 0] < 0) | (cand[:, 0] > L)
     dist = distance_to_polyline(cand, boundary)
     bnd = solid & (dist < 3 * dx)
+    if case.bed.treatment != "dummy":
+        # a mirror bed has no particles of its own: ghosts of the fluid stand there
+        # (a tank keeps its side walls, corners included)
+        bnd &= ((cand[:, 0] < 0) | (cand[:, 0] > L)) if tank else False
     bpos = cand[bnd]
     layer = np.minimum(np.floor(dist[bnd] / dx), 2).astype(int)
     bkind = np.where(layer == 0, WALL, DUMMY).astype(np.int8)
     walls = np.flatnonzero(bkind == WALL)
-    _, near = cKDTree(bpos[walls]).query(bpos)
-    bpartner = np.where(bkind == DUMMY, walls[near], -1)
+    bpartner = np.full(bpos.shape[0], -1)
+    if walls.size:
+        _, near = cKDTree(bpos[walls]).query(bpos)
+        bpartner = np.where(bkind == DUMMY, walls[near], -1)
 
     # fluid: lattice points at least 0.45 dx inside the fluid region, below the surface
     fl = cand[~solid & (dist > 0.45 * dx) & (cand[:, 1] < depth + 1e-9 + bed_height(poly, 0.0))]

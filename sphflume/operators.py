@@ -8,15 +8,16 @@ import numpy as np
 from numba import njit, prange
 
 from .kernel import w
-from .particles import DUMMY, FLUID, INFLOW_DUMMY, INFLOW_WALL, INLET, OUTFLOW, WALL
+from .particles import DUMMY, FLUID, INFLOW_DUMMY, INFLOW_WALL, INLET, MIRROR, OUTFLOW, WALL
 
 ETA2 = 0.01  # eta^2 / h^2 in eqs. (18)-(19): keeps r -> 0 finite
 
 
 @njit(cache=True, inline="always")
 def _flowing(k):
-    """Fluid, outflow and inlet particles: those that carry the flow's velocity."""
-    return k == FLUID or k == OUTFLOW or k == INLET
+    """Fluid, outflow and inlet particles and mirror ghosts: those that carry the
+    flow's velocity."""
+    return k == FLUID or k == OUTFLOW or k == INLET or k == MIRROR
 
 
 @njit(cache=True, parallel=True)
@@ -284,13 +285,18 @@ def xsph_and_shift(indptr, jj, rx, ry, wij, fij, m, rho, vol, vel, kind, surf_no
 
 @njit(cache=True, parallel=True)
 def boundary_pressure(p, kind, partner, pos, rho0, gx, gy):
-    """DUMMY / INFLOW_DUMMY pressure from the wall particle it belongs to, with the
-    hydrostatic increment rho0 g . (r_d - r_w) so that dP/dn = rho0 g . n holds
-    (the paper's homogeneous Neumann condition when g . n = 0, e.g. the piston)."""
+    """DUMMY / INFLOW_DUMMY pressure from the wall particle it belongs to, and a
+    MIRROR ghost's from the particle it reflects (a dummy's ghost: from that dummy's
+    wall), with the hydrostatic increment rho0 g . (r_d - r_w) so that
+    dP/dn = rho0 g . n holds (the paper's homogeneous Neumann condition when
+    g . n = 0, e.g. the piston)."""
     out = p.copy()
     for a in prange(p.shape[0]):
-        if kind[a] == DUMMY or kind[a] == INFLOW_DUMMY:
+        k = kind[a]
+        if k == DUMMY or k == INFLOW_DUMMY or k == MIRROR:
             b = partner[a]
+            if k == MIRROR and (kind[b] == DUMMY or kind[b] == INFLOW_DUMMY):
+                b = partner[b]
             out[a] = p[b] + rho0 * (gx * (pos[a, 0] - pos[b, 0]) + gy * (pos[a, 1] - pos[b, 1]))
     return out
 

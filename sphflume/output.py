@@ -37,9 +37,10 @@ def write_json(path, data):
 
 
 def write_vtu(path, parts, extra=None):
-    """Particles as VTK vertex cells with velocity, pressure, density, kind, id."""
+    """Particles as VTK vertex cells with velocity, pressure, density, kind, id (and
+    the extra per-particle fields, e.g. eddy_viscosity); mirror ghosts are left out."""
     import meshio
-    a = parts.active()
+    a = parts.physical()
     n = int(a.sum())
     pts = np.zeros((n, 3))
     pts[:, :2] = parts.pos[a]
@@ -61,13 +62,14 @@ def write_pvd(path, entries):
                f'  <Collection>\n{rows}\n  </Collection>\n</VTKFile>\n')
 
 
-def write_npz(path, parts, t, step):
+def write_npz(path, parts, t, step, extra=None):
     def w(p):
         with open(p, "wb") as fh:
-            a = parts.active()
+            a = parts.physical()
+            more = {k: np.asarray(v)[a] for k, v in (extra or {}).items()}
             np.savez_compressed(fh, pos=parts.pos[a], vel=parts.vel[a], p=parts.p[a],
                                 rho=parts.rho[a], kind=parts.kind[a], id=parts.pid[a], t=t,
-                                step=step,
+                                step=step, **more,
                                 kind_names=np.array([KIND_NAMES[k] for k in sorted(KIND_NAMES)]))
     atomic_write(path, w, ".npz")
 
@@ -80,12 +82,12 @@ def write_profile_csv(path, y, u, u_ref, extra=None):
     write_text(path, "\n".join(lines) + "\n")
 
 
-def plot_profile(path, y, u, u_ref, title, extra=None):
+def plot_profile(path, y, u, u_ref, title, extra=None, ref_label="eq. (20)"):
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     fig, ax = plt.subplots(figsize=(5, 5))
-    ax.plot(u_ref, y, "k-", label="eq. (20)")
+    ax.plot(u_ref, y, "k-", label=ref_label)
     ax.plot(u, y, "o", ms=4, label="sphflume (time-averaged)")
     for name, vals in (extra or {}).items():
         ax.plot(vals, y, "--", label=name)
@@ -103,7 +105,7 @@ def plot_particles(path, parts, title):
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    act = parts.active()
+    act = parts.physical()
     x, y = parts.pos[act, 0], parts.pos[act, 1]
     span = max(x.max() - x.min(), 1e-9) / max(y.max() - y.min(), 1e-9)
     fig, ax = plt.subplots(figsize=(min(4 + 2.5 * span, 24), 4))

@@ -12,10 +12,11 @@ INFLOW_DUMMY = 4  # two columns behind it; pressure copied from the same row
 OUTFLOW = 5  # past x_out: prescribed velocity and pressure (Dirichlet)
 PARKED = 6  # a free slot: deleted particle waiting to be reused (not written out)
 INLET = 7  # inflow buffer: prescribed velocity U_feed and pressure (Dirichlet)
+MIRROR = 8  # ghost of a particle near a mirror bed, remade every step (not written out)
 
 KIND_NAMES = {FLUID: "fluid", WALL: "wall", DUMMY: "dummy", INFLOW_WALL: "inflow_wall",
               INFLOW_DUMMY: "inflow_dummy", OUTFLOW: "outflow", PARKED: "parked",
-              INLET: "inlet"}
+              INLET: "inlet", MIRROR: "mirror"}
 
 
 @dataclass
@@ -89,7 +90,27 @@ class Particles:
         self.p[idx] = 0.0
         self.kind[idx] = PARKED
         self.pid[idx] = -1
+        self.partner[idx] = -1
 
     def active(self):
         """Mask of the particles that exist (not parked)."""
         return self.kind != PARKED
+
+    def physical(self):
+        """Mask of the particles of the flow and its boundaries: neither parked nor the
+        mirror ghosts (what outputs, counts and digests are made of)."""
+        return (self.kind != PARKED) & (self.kind != MIRROR)
+
+    def set_mirrors(self, pos, vel, source):
+        """Replace last step's mirror ghosts by new ones (parked slots are reused;
+        ghosts carry no id). source[i] is the particle ghost i reflects."""
+        old = self.kind == MIRROR
+        if old.any():
+            self.remove(old)
+        if pos.shape[0] == 0:
+            return np.zeros(0, np.int64)
+        idx = self.append(pos, vel, MIRROR, rho0=self.rho[source])
+        self.next_id -= pos.shape[0]
+        self.pid[idx] = -1
+        self.partner[idx] = source
+        return idx

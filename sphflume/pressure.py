@@ -6,7 +6,11 @@ created or deleted and an AMG hierarchy can be reused between steps:
 - DIRICHLET rows (free surface, outflow): identity, value moved to the neighbours'
   right-hand side (their columns are removed, so the matrix stays symmetric);
 - EXCLUDED rows (dummies): identity with value 0, no coupling at all (their
-  pressure is set from their wall particle after the solve).
+  pressure is set from their wall particle after the solve);
+- MIRRORED rows (ghosts of a mirror bed): identity; a neighbour's term
+  k_am (P_a - P_m) with P_m = P_s + off_m is folded onto the ghost's source s
+  (an unknown's column, or a known value on the right-hand side). Reflection keeps
+  |r_a - r_m| = |r_s - r_a'|, so the folded matrix stays symmetric.
 With equal masses the matrix is symmetric positive definite.
 """
 
@@ -25,6 +29,7 @@ log = logging.getLogger(__name__)
 UNKNOWN = 0
 DIRICHLET = 1
 EXCLUDED = 2
+MIRRORED = 3
 
 
 class PPEError(RuntimeError):
@@ -37,8 +42,18 @@ class PPEError(RuntimeError):
             f"after {iterations} iterations (tolerance {tol:.1e})")
 
 
+@njit(cache=True, inline="always")
+def _column(b, role, partner):
+    """The unknown a neighbour's pressure stands for: b, a mirror's source, or -1."""
+    if role[b] == UNKNOWN:
+        return b
+    if role[b] == MIRRORED and role[partner[b]] == UNKNOWN:
+        return partner[b]
+    return -1
+
+
 @njit(cache=True, parallel=True)
-def _count(indptr, jj, role):
+def _count(indptr, jj, role, partner):
     n = indptr.shape[0] - 1
     cnt = np.ones(n, np.int64)
     for a in prange(n):
@@ -46,14 +61,15 @@ def _count(indptr, jj, role):
             continue
         c = 1
         for k in range(indptr[a], indptr[a + 1]):
-            if role[jj[k]] == UNKNOWN:
+            if _column(jj[k], role, partner) >= 0:
                 c += 1
         cnt[a] = c
     return cnt
 
 
 @njit(cache=True, parallel=True)
-def _fill(indptr, jj, r, fij, m, rho, h, role, pvalue, src, aptr, aidx, adat, rhs):
+def _fill(indptr, jj, r, fij, m, rho, h, role, pvalue, src, partner, off, aptr, aidx, adat,
+          rhs):
     n = indptr.shape[0] - 1
     eta2 = ETA2 * h * h
     for a in prange(n):
@@ -69,11 +85,17 @@ def _fill(indptr, jj, r, fij, m, rho, h, role, pvalue, src, aptr, aidx, adat, rh
         for k in range(indptr[a], indptr[a + 1]):
             b = jj[k]
             rb = role[b]
-            if rb == EXCLUDED:
+            known = 0.0
+            if rb == MIRRORED:
+                known = off[b]
+                b = partner[b]
+                rb = role[b]
+            if rb == EXCLUDED or rb == MIRRORED:
                 continue
             rab = rho[a] + rho[b]
             kab = -8.0 * m * (r[k] * r[k] * fij[k]) / (rab * rab * (r[k] * r[k] + eta2))
             diag += kab
+            b_rhs += kab * known
             if rb == UNKNOWN:
                 aidx[q] = b
                 adat[q] = -kab
@@ -85,10 +107,16 @@ def _fill(indptr, jj, r, fij, m, rho, h, role, pvalue, src, aptr, aidx, adat, rh
         rhs[a] = b_rhs
 
 
-def assemble(nb, m, rho, h, role, pvalue, src):
-    """CSR matrix and right-hand side of the PPE (see module docstring)."""
+def assemble(nb, m, rho, h, role, pvalue, src, partner=None, off=None):
+    """CSR matrix and right-hand side of the PPE (see module docstring); partner and
+    off (Pa) are needed when roles include MIRRORED."""
     role = np.ascontiguousarray(role, np.int8)
-    cnt = _count(nb.indptr, nb.j, role)
+    mirrored = bool((role == MIRRORED).any())
+    if partner is None:
+        partner = np.full(role.size, -1, np.int64)
+    if off is None:
+        off = np.zeros(role.size)
+    cnt = _count(nb.indptr, nb.j, role, partner)
     n = cnt.shape[0]
     aptr = np.zeros(n + 1, np.int64)
     np.cumsum(cnt, out=aptr[1:])
@@ -96,8 +124,11 @@ def assemble(nb, m, rho, h, role, pvalue, src):
     aidx = np.empty(nnz, np.int32)
     adat = np.empty(nnz)
     rhs = np.empty(n)
-    _fill(nb.indptr, nb.j, nb.r, nb.fij, m, rho, h, role, pvalue, src, aptr, aidx, adat, rhs)
+    _fill(nb.indptr, nb.j, nb.r, nb.fij, m, rho, h, role, pvalue, src, partner, off, aptr, aidx,
+          adat, rhs)
     A = sp.csr_matrix((adat, aidx, aptr), shape=(n, n))
+    if mirrored:  # a source met directly and through its ghost: one entry
+        A.sum_duplicates()
     return A, rhs
 
 

@@ -10,6 +10,7 @@ import numpy as np
 import tomli_w
 
 from . import analysis, checkpoint, output
+from .case import KAPPA, LOG_B
 from .particles import FLUID, OUTFLOW
 from .solver import Simulation
 
@@ -69,6 +70,15 @@ class ProfileSampler:
         if self.n == 0:
             return None
         return self.sum / self.n, self.sum_p / self.n
+
+
+def reference_profile(case, y, depth, u):
+    """The reference a channel profile is judged against: eq. (20) (laminar) or, with
+    a turbulence model, the smooth-bed power law eq. (21) with m = 6 scaled by the
+    computed profile's largest velocity (as the paper's Fig. 6-7 normalise by U_max)."""
+    if case.turbulent:
+        return analysis.power_law_profile(y, depth, float(np.nanmax(u)), 6.0)
+    return analysis.laminar_profile(y, depth, case.u_max)
 
 
 class OutputExists(RuntimeError):
@@ -134,7 +144,7 @@ def run(case, out_dir=None, quiet=False, progress=True, resume=False, force=Fals
         row = dict(t=sim.t, step=sim.step_no, particles=sim.n_active, dt=sim.dt or 0.0,
                    u_bed=float(res[0, 0]), u_top=float(res[-1, 0]))
         if case.flume.type == "channel" and case.u_max > 0:
-            ref = analysis.laminar_profile(sampler.y, sim.info["depth"], case.u_max)
+            ref = reference_profile(case, sampler.y, sim.info["depth"], res[:, 0])
             row["l2_error"] = float(analysis.profile_errors(res[:, 0], ref)[0])
         history.append(row)
         output.write_text(out / "history.csv", ",".join(history[0]) + "\n" + "".join(
@@ -143,9 +153,10 @@ def run(case, out_dir=None, quiet=False, progress=True, resume=False, force=Fals
     def snapshot():
         record()
         name = f"step_{st['n_out']:05d}.vtu"
-        output.write_vtu(out / "vtu" / name, sim.parts)
+        extra = sim.point_fields()
+        output.write_vtu(out / "vtu" / name, sim.parts, extra)
         output.write_npz(out / "snapshots" / f"step_{st['n_out']:05d}.npz", sim.parts, sim.t,
-                         sim.step_no)
+                         sim.step_no, extra)
         pvd.append((sim.t, f"vtu/{name}"))
         output.write_pvd(out / "particles.pvd", pvd)
         st["n_out"] += 1
@@ -206,7 +217,7 @@ def run(case, out_dir=None, quiet=False, progress=True, resume=False, force=Fals
 def _finish(case, sim, sampler, out, wall, particle_steps):
     P = sim.parts
     s = dict(
-        particles_total=int(P.active().sum()), particles_fluid=int(np.count_nonzero(P.kind == FLUID)),
+        particles_total=int(P.physical().sum()), particles_fluid=int(np.count_nonzero(P.kind == FLUID)),
         particles_boundary=int(P.n_boundary), steps=int(sim.step_no), t_end_s=float(sim.t),
         wall_time_s=round(wall, 3),
         particle_steps_per_s=round(particle_steps / wall, 1) if wall > 0 else None,
@@ -215,7 +226,10 @@ def _finish(case, sim, sampler, out, wall, particle_steps):
         **sim.accounting(),
     )
     if case.flume.type == "channel":
-        s["u_max_eq20_m_per_s"] = case.u_max
+        if case.turbulent:
+            s["u_star_m_per_s"] = case.u_star
+        else:
+            s["u_max_eq20_m_per_s"] = case.u_max
         s["feed_velocity_m_per_s"] = case.flow.feed_velocity
     mean = sampler.mean()
     if mean is None:
@@ -224,16 +238,29 @@ def _finish(case, sim, sampler, out, wall, particle_steps):
     u = uv[:, 0]
     y = sampler.y
     if case.flume.type == "channel":
-        u_ref = analysis.laminar_profile(y, sim.info["depth"], case.u_max)
+        depth = sim.info["depth"]
+        u_ref = reference_profile(case, y, depth, u)
         s.update(profile_section_x_m=case.output.section, profile_samples=sampler.n,
                  near_bed_u_m_per_s=float(u[0]), near_bed_u_ref_m_per_s=float(u_ref[0]))
         title = f"{case.case.name}: x = {case.output.section:.2f} m"
+        extra, plots = {}, {}
         if case.u_max > 0:  # eq. (20) needs a positive slope
             l2, linf = analysis.profile_errors(u, u_ref)
             s.update(profile_l2_error=round(l2, 5), profile_max_error=round(linf, 5))
             title += f", L2 = {l2:.3f}"
-        output.write_profile_csv(out / "profile.csv", y, u, u_ref)
-        output.plot_profile(out / "profile.png", y, u, u_ref, title)
+        if case.turbulent and case.u_max > 0:
+            m = analysis.fit_power_law(y, u, depth)
+            u_log = analysis.log_law_profile(y, case.u_star, case.fluid.nu, KAPPA, LOG_B)
+            l2_log, _ = analysis.profile_errors(u, u_log)
+            s.update(fitted_m=round(m, 3), profile_l2_error_log_law=round(l2_log, 5))
+            u_fit = analysis.power_law_profile(y, depth, np.nanmax(u), m)
+            extra = {"u_log_law": u_log, "u_power_fit": u_fit}
+            plots = {f"log law (kappa = {KAPPA}, B = {LOG_B})": u_log,
+                     f"eq. (21) fitted, m = {m:.2f}": u_fit}
+            title += f", m = {m:.2f}"
+        output.write_profile_csv(out / "profile.csv", y, u, u_ref, extra)
+        output.plot_profile(out / "profile.png", y, u, u_ref, title, plots,
+                            "eq. (21), m = 6" if case.turbulent else "eq. (20)")
     else:
         g = abs(sim.gy)
         p_ref = analysis.hydrostatic(sampler.points[:, 1], sim.info["surface"], case.fluid.rho0, g)

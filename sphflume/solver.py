@@ -14,12 +14,13 @@ import math
 import numpy as np
 
 from . import operators as op
-from .boundaries import Outflow, Piston
+from . import turbulence
+from .boundaries import MirrorBed, Outflow, Piston
 from .geometry import build
 from .kernel import w
 from .neighbours import at_positions, find_neighbours
-from .particles import FLUID, INLET, OUTFLOW, PARKED
-from .pressure import DIRICHLET, EXCLUDED, UNKNOWN, PressureSolver, assemble
+from .particles import DUMMY, FLUID, INFLOW_DUMMY, INLET, MIRROR, OUTFLOW
+from .pressure import DIRICHLET, EXCLUDED, MIRRORED, UNKNOWN, PressureSolver, assemble
 
 
 def _row_sum(nb, pair_values):
@@ -49,6 +50,8 @@ class Simulation:
         channel = case.flume.type == "channel"
         self.piston = Piston(self.info, case) if channel else None
         self.outflow = Outflow(self.info, case) if channel else None
+        self.mirror = MirrorBed(self.info, case) if case.bed.treatment != "dummy" else None
+        self.nu_t = np.zeros(self.parts.n)  # SPS eddy viscosity of the last step
         self.w_dx = w(self.dx, self.h)
         self.surface = np.zeros(self.parts.n, bool)
         self.n_fluid0 = self.fluid_count()
@@ -57,7 +60,8 @@ class Simulation:
     # ------------------------------------------------------------------
     @property
     def n_active(self):
-        return int(np.count_nonzero(self.parts.kind != PARKED))
+        """Particles of the flow and its boundaries (mirror ghosts not counted)."""
+        return int(np.count_nonzero(self.parts.physical()))
 
     def fluid_count(self):
         k = self.parts.kind
@@ -72,8 +76,9 @@ class Simulation:
         v = self.parts.vel[k == FLUID]
         umax = max(float(np.sqrt((v ** 2).sum(1)).max()) if v.size else 0.0,
                    self.case.flow.feed_velocity, 1e-6)
+        nu = self.case.fluid.nu + (float(self.nu_t.max()) if self.nu_t.size else 0.0)
         dt = min(num.cfl * self.h / umax,
-                 0.125 * self.h ** 2 / self.case.fluid.nu,
+                 0.125 * self.h ** 2 / nu,
                  0.25 * math.sqrt(self.h / max(self.acc_max, 1e-9)),
                  num.dt_max)
         if dt < num.dt_min:
@@ -86,13 +91,19 @@ class Simulation:
         pc = c.pressure
         dt = self.dt = self.time_step()
         m, h, rho0 = self.m, self.h, self.rho0
+        mir = self.mirror
+        if mir is not None:
+            mir.update(P)
         kind = P.kind
         fluid = kind == FLUID
+        ghost = kind == MIRROR
 
         # 1. neighbours, density, free surface
         nb = find_neighbours(P.pos, h)
         args = (nb.indptr, nb.j, nb.rx, nb.ry)
         rho = op.summation_density(nb.indptr, nb.wij, m, h)
+        if mir is not None:
+            rho[mir.idx] = rho[mir.src]  # a ghost's own kernel is cut by the bed
         P.rho = rho
         boundary = np.arange(P.n) < P.n_boundary
         vol = np.where(boundary, m / rho0, m / rho)
@@ -120,6 +131,8 @@ class Simulation:
                                        P.n_boundary)
         acc = op.predictor_acceleration(*args, nb.r, nb.fij, m, rho, vb, kind, c.fluid.nu, h,
                                         self.gx, self.gy)
+        if c.turbulent:
+            acc += self._sps(nb, args, vol, L, vb, rho)
         ph = None
         if pc.hydrostatic:
             ph = self.hydrostatic_pressure()
@@ -130,6 +143,8 @@ class Simulation:
             support = np.clip((fill - 0.4) / 0.3, 0.0, 1.0)
             acc[fluid, 1] -= self.gy * support[fluid]
         ustar = P.vel + dt * acc
+        if mir is not None:
+            mir.reflect_velocity(ustar)
 
         # 3. PPE
         role = np.full(P.n, EXCLUDED, np.int8)
@@ -141,8 +156,17 @@ class Simulation:
         pval = np.where(open_bc, P.p, self.surface_pressure(normal))
         if ph is not None:
             pval = pval - ph
+        off = None
+        if mir is not None:
+            # ghosts of dummies stay out of the operator, as the dummies do
+            dum = np.isin(kind[mir.src], (DUMMY, INFLOW_DUMMY))
+            role[mir.idx] = np.where(dum, EXCLUDED, MIRRORED)
+            gy = self.gy if ph is None else 0.0  # P_h carries the vertical part
+            d = P.pos[mir.idx] - P.pos[mir.src]
+            off = np.zeros(P.n)
+            off[mir.idx] = rho0 * (self.gx * d[:, 0] + gy * d[:, 1])
         if pc.source == "density":
-            pos_star = P.pos + dt * np.where(fluid[:, None], ustar, P.vel)
+            pos_star = P.pos + dt * np.where((fluid | ghost)[:, None], ustar, P.vel)
             nbs = at_positions(nb, pos_star, h)
             rho_star = op.summation_density(nbs.indptr, nbs.wij, m, h)
             src = (rho0 - rho_star) / (rho0 * dt * dt)
@@ -164,7 +188,7 @@ class Simulation:
                 drho = np.where(fluid, drho, 0.0)
                 src += pc.alpha * drho / (rho0 * dt * dt)
         rho_c = rho if pc.gradient == "symmetric" else np.full(P.n, rho0)
-        A, b = assemble(nb, m, rho_c, h, role, pval, src)
+        A, b = assemble(nb, m, rho_c, h, role, pval, src, P.partner, off)
         x0 = P.p if ph is None else P.p - ph
         p = self.ppe.solve(A, b, x0=x0, step=self.step_no)
         # dummies: P' of their wall partner (P_h carries the hydrostatic increment)
@@ -179,6 +203,8 @@ class Simulation:
         else:
             gp = op.gradient_corrected(*args, nb.fij, vol, L, p) / rho0
         unew = np.where(fluid[:, None], ustar - dt * gp, P.vel)
+        if mir is not None:
+            mir.reflect_velocity(unew)
 
         # 5. positions: eq. (10) + XSPH, then shifting with a Taylor velocity correction
         dv, ds = op.xsph_and_shift(*args, nb.wij, nb.fij, m, rho, vol, unew, kind,
@@ -221,6 +247,29 @@ class Simulation:
         self.step_no += 1
         self._health()
         return dt
+
+    def _sps(self, nb, args, vol, L, vel, rho):
+        """SPS stress divergence eq. (17) from eqs. (3)-(4); stores nu_T. The strain
+        rate is the corrected gradient of the velocities the particles present (the
+        viscous term's); dummies take their wall partner's, ghosts their source's
+        reflected (mirror bed)."""
+        P, tc = self.parts, self.case.turbulence
+        G = op.velocity_gradient(*args, nb.fij, vol, L, vel)
+        dum = (P.kind == DUMMY) | (P.kind == INFLOW_DUMMY)
+        G[dum] = G[P.partner[dum]]
+        if self.mirror is not None:
+            self.mirror.reflect_gradient(G)
+        T, self.nu_t = turbulence.sps_stress(G, (tc.cs * self.dx) ** 2, tc.ci * self.dx ** 2)
+        return turbulence.sps_acceleration(*args, nb.fij, self.m, rho, T, P.kind)
+
+    def point_fields(self):
+        """Per-particle fields beyond the state, for the snapshots (N,)."""
+        if not self.case.turbulent:
+            return {}
+        nu = np.zeros(self.parts.n)
+        k = min(nu.size, self.nu_t.size)
+        nu[:k] = self.nu_t[:k]
+        return {"eddy_viscosity": nu}
 
     def _fatal(self, condition, mask):
         """Stop the run: the condition, the step, the time, and the first few particles."""

@@ -1,0 +1,143 @@
+"""The mirror-particle bed (Cummins & Rudman 1999; the paper's Appendix I)."""
+
+import numpy as np
+import pytest
+
+from sphflume import operators as op
+from sphflume.boundaries import MirrorBed, reflect_across_polyline
+from sphflume.neighbours import find_neighbours
+from sphflume.particles import FLUID, MIRROR, Particles
+from sphflume.pressure import MIRRORED, UNKNOWN, assemble
+
+DX = 0.01
+H = 1.2 * DX
+
+
+class _Case:  # the two fields MirrorBed reads
+    def __init__(self, treatment):
+        self.h = H
+        self.bed = type("Bed", (), {"treatment": treatment})()
+
+
+def _fluid_over_line(theta, n=24, rows=12):
+    """A lattice of `rows` rows above the line through the origin at angle theta,
+    rotated with it (the bed line is the face of the lattice: first row dx/2 above)."""
+    i, j = np.meshgrid(np.arange(n) - n / 2, np.arange(rows), indexing="ij")
+    s, t = (i.ravel() + 0.5) * DX, (j.ravel() + 0.5) * DX
+    c, si = np.cos(theta), np.sin(theta)
+    pos = np.column_stack([s * c - t * si, s * si + t * c])
+    poly = np.array([[-10 * c, -10 * si], [10 * c, 10 * si]])
+    return pos, poly, t
+
+
+def _particles(pos, vel):
+    n = pos.shape[0]
+    return Particles(pos=pos.copy(), vel=vel.copy(), p=np.zeros(n), rho=np.full(n, 1000.0),
+                     kind=np.full(n, FLUID, np.int8), pid=np.arange(n),
+                     partner=np.full(n, -1, np.int64), next_id=n,
+                     park=(0.0, -100.0, 3 * H, 4))
+
+
+@pytest.mark.parametrize("theta", [0.0, 0.3])
+def test_mirrors_reproduce_the_reflection_across_a_sloping_line(theta):
+    pos, poly, t = _fluid_over_line(theta)
+    keep, mpos, nrm = reflect_across_polyline(pos, np.arange(pos.shape[0]), poly, 2 * H)
+    n = np.array([-np.sin(theta), np.cos(theta)])
+    np.testing.assert_allclose(nrm[keep], np.broadcast_to(n, nrm[keep].shape), atol=1e-14)
+    # analytic reflection r - 2 (r . n) n, and only within 2h of the line
+    ref = pos - 2 * (pos @ n)[:, None] * n
+    np.testing.assert_allclose(mpos[keep], ref[keep], atol=1e-12)
+    np.testing.assert_array_equal(keep, t < 2 * H)
+    # mirrors lie below the line at the same distance
+    np.testing.assert_allclose(mpos[keep] @ n, -(pos[keep] @ n), atol=1e-12)
+
+
+@pytest.mark.parametrize("theta", [0.0, 0.3])
+def test_mirrors_give_a_full_kernel_at_the_bed(theta):
+    """Summation density (eq. 14) of the rows next to the bed, with the ghosts: within
+    1% of rho0 (measured: 0.02%, as inside the lattice); without them the first row
+    has 78% of a full kernel."""
+    pos, poly, t = _fluid_over_line(theta)
+    P = _particles(pos, np.zeros_like(pos))
+    bed = MirrorBed(dict(poly=poly), _Case("mirror"))
+    bed.update(P)
+    m = 1000.0 * DX ** 2
+    nb = find_neighbours(P.pos, H)
+    rho = op.summation_density(nb.indptr, nb.wij, m, H)
+    s = pos @ np.array([np.cos(theta), np.sin(theta)])
+    near = (P.kind == FLUID)[: pos.shape[0]] & (t < 2 * H) & (np.abs(s) < 0.06)
+    assert np.abs(rho[: pos.shape[0]][near] / 1000.0 - 1).max() < 0.01
+    nb0 = find_neighbours(pos, H)
+    rho0 = op.summation_density(nb0.indptr, nb0.wij, m, H)
+    assert (rho0[near & (t < DX)] / 1000.0).max() < 0.8
+
+
+def test_mirror_velocity_free_slip_and_noslip():
+    pos, poly, _ = _fluid_over_line(0.3)
+    vel = np.tile([0.4, 0.1], (pos.shape[0], 1))
+    n = np.array([-np.sin(0.3), np.cos(0.3)])
+    tang = np.array([np.cos(0.3), np.sin(0.3)])
+    for treatment in ("mirror", "mirror-noslip"):
+        P = _particles(pos, vel)
+        bed = MirrorBed(dict(poly=poly), _Case(treatment))
+        bed.update(P)
+        vm = P.vel[bed.idx]
+        vs = vel[bed.src]
+        # the normal component is reversed by both; the tangential kept (free slip)
+        # or reversed (no-slip)
+        np.testing.assert_allclose(vm @ n, -(vs @ n), atol=1e-14)
+        sign = 1.0 if treatment == "mirror" else -1.0
+        np.testing.assert_allclose(vm @ tang, sign * (vs @ tang), atol=1e-14)
+        assert np.all(P.kind[bed.idx] == MIRROR) and np.all(P.pid[bed.idx] == -1)
+
+
+def _ppe(pos, role, exact, src, partner=None):
+    nb = find_neighbours(pos, H)
+    n = pos.shape[0]
+    A, b = assemble(nb, 1000.0 * DX ** 2, np.full(n, 1000.0), H, role, exact,
+                    np.full(n, src), partner, np.zeros(n))
+    import scipy.sparse.linalg as spla
+    return A, spla.spsolve(A.tocsc(), b)
+
+
+@pytest.mark.parametrize("theta", [0.0, 0.2])
+def test_ppe_with_mirrors_is_the_symmetric_extension(theta):
+    """The folded ghost couplings keep the PPE matrix symmetric on a sloping bed, and
+    the pressure solved with the ghosts equals, to round-off, the solution on the
+    lattice doubled across the bed with mirror-symmetric data (what dP/dn = 0 means
+    for the discrete operator). Without the ghosts (the bed's kernel cut off) the
+    same problem is off by 0.95% of the range of P (measured; 4e-15 with them)."""
+    rows, n = 14, 30
+    pos, poly, t = _fluid_over_line(theta, n=n, rows=rows)
+    nf = pos.shape[0]
+    tang = np.array([np.cos(theta), np.sin(theta)])
+    nrm = np.array([-np.sin(theta), np.cos(theta)])
+
+    def data(p, tt, ss):
+        edge = (np.abs(tt) > rows * DX - 2 * H) | (np.abs(ss) > n * DX / 2 - 2 * H)
+        return edge, 1e5 * tt ** 2 + 300 * ss  # dP/dn = 0 on the bed line
+
+    src = 3.0  # lap P / rho of the PPE row, uniform
+    # with the ghosts
+    P = _particles(pos, np.zeros_like(pos))
+    bed = MirrorBed(dict(poly=poly), _Case("mirror"))
+    bed.update(P)
+    tt, ss = P.pos @ nrm, P.pos @ tang
+    edge, exact = data(P.pos, tt, ss)
+    role = np.where(edge, 1, UNKNOWN).astype(np.int8)
+    role[bed.idx] = MIRRORED
+    A, x = _ppe(P.pos, role, exact, src, P.partner)
+    un = role == UNKNOWN
+    Au = A[un][:, un]
+    assert abs(Au - Au.T).max() < 1e-12 * abs(Au).max()
+    # the doubled lattice, every particle its own unknown
+    full = np.vstack([pos, pos - 2 * (pos @ nrm)[:, None] * nrm])
+    edge2, exact2 = data(full, full @ nrm, full @ tang)
+    _, x2 = _ppe(full, np.where(edge2, 1, UNKNOWN).astype(np.int8), exact2, src)
+    inner = ~edge[:nf]
+    scale = np.ptp(x2[:nf])
+    assert np.abs(x[:nf][inner] - x2[:nf][inner]).max() < 1e-9 * scale
+    # the ghosts matter: the cut kernel gives another pressure
+    role[bed.idx] = 2
+    _, x3 = _ppe(P.pos, role, exact, src, P.partner)
+    assert np.abs(x3[:nf][inner] - x2[:nf][inner]).max() > 1e-3 * scale

@@ -1,0 +1,81 @@
+"""SPS turbulence (eqs. 3, 4, 17) on a particle lattice, against analytic fields."""
+
+import numpy as np
+import pytest
+
+from sphflume import operators as op
+from sphflume import turbulence
+from sphflume.particles import FLUID
+
+CS, CI = 0.1, 0.0066
+
+
+def _stress(cloud, vel):
+    c = cloud
+    G = op.velocity_gradient(*c.args, c.nb.fij, c.vol, c.L, vel)
+    return turbulence.sps_stress(G, (CS * c.dx) ** 2, CI * c.dx ** 2)
+
+
+def test_sps_stress_of_a_linear_shear(cloud):
+    """u = gamma y: S_xy = gamma/2, |S| = gamma, nu_T = (Cs dx)^2 gamma (eq. 4),
+    tau_xy/rho = nu_T gamma, tau_xx/rho = tau_yy/rho = -2/3 C_I dx^2 gamma^2 (eq. 3)."""
+    gamma = 3.0
+    vel = np.column_stack([gamma * cloud.pos[:, 1], np.zeros(cloud.pos.shape[0])])
+    T, nut = _stress(cloud, vel)
+    i = cloud.inner
+    dx2 = cloud.dx ** 2
+    np.testing.assert_allclose(nut[i], CS ** 2 * dx2 * gamma, rtol=1e-10)
+    np.testing.assert_allclose(T[i, 1], CS ** 2 * dx2 * gamma ** 2, rtol=1e-10)
+    np.testing.assert_allclose(T[i, 0], -2 / 3 * CI * dx2 * gamma ** 2, rtol=1e-10)
+    np.testing.assert_allclose(T[i, 2], T[i, 0], rtol=1e-12)
+
+
+def test_eddy_viscosity_vanishes_for_rigid_body_motion(jittered):
+    """A translation plus a rotation has S = 0: nu_T = 0 to round-off, even on a
+    jittered set (the corrected gradient is exact for linear fields)."""
+    c = jittered
+    om = 5.0
+    x, y = c.pos[:, 0], c.pos[:, 1]
+    vel = np.column_stack([0.3 - om * y, -0.1 + om * x])
+    _, nut = _stress(c, vel)
+    assert np.abs(nut[c.inner]).max() < 1e-12 * (CS * c.dx) ** 2 * om
+    # the same field sheared has a finite nu_T: the test would see a wrong |S|
+    vel[:, 0] += om * y
+    _, nut = _stress(c, vel)
+    assert nut[c.inner].min() > 0.5 * (CS * c.dx) ** 2 * om
+
+
+def test_sps_stress_divergence_of_a_parabolic_shear(cloud):
+    """u = gamma y^2 (y > 0): S_xy = gamma y, |S| = 2 gamma y, tau_xy/rho =
+    4 (Cs dx)^2 gamma^2 y^2, tau_yy/rho = -8/3 C_I dx^2 gamma^2 y^2, so eq. (17) must
+    give (8 (Cs dx)^2 gamma^2 y, -16/3 C_I dx^2 gamma^2 y)."""
+    c = cloud
+    gamma = 50.0
+    y0 = 0.05  # keep y > 0 with a margin in the whole lattice: |y| = y
+    y = c.pos[:, 1] + y0
+    vel = np.column_stack([gamma * y ** 2, np.zeros_like(y)])
+    T, _ = _stress(c, vel)
+    kind = np.full(y.size, FLUID, np.int8)
+    acc = turbulence.sps_acceleration(*c.args, c.nb.fij, c.m, c.rho, T, kind)
+    i = c.inner
+    ax = 8 * (CS * c.dx) ** 2 * gamma ** 2 * y[i]
+    ay = -16 / 3 * CI * c.dx ** 2 * gamma ** 2 * y[i]
+    # measured: 0.8% (x) and 1.1% (y) on the h = 1.2 dx lattice
+    assert np.abs(acc[i, 0] - ax).max() / ax.max() < 0.02
+    assert np.abs(acc[i, 1] - ay).max() / np.abs(ay).max() < 0.02
+
+
+@pytest.mark.parametrize("model", ["none", "sps"])
+def test_sps_is_zero_or_not_in_the_predictor(model):
+    """The case switch reaches the step: 'sps' gives a positive nu_T in a shear flow,
+    'none' leaves it zero (the snapshots carry it as eddy_viscosity only with 'sps')."""
+    from conftest import channel_case
+    from sphflume.solver import Simulation
+    c = channel_case(turbulence={"model": model}, flow={"feed_velocity": 0.1})
+    sim = Simulation(c)
+    sim.parts.vel[sim.parts.kind == FLUID, 0] *= 1 + sim.parts.pos[sim.parts.kind == FLUID, 1]
+    sim.step()
+    if model == "sps":
+        assert sim.nu_t.max() > 0 and "eddy_viscosity" in sim.point_fields()
+    else:
+        assert sim.nu_t.max() == 0 and sim.point_fields() == {}
