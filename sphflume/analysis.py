@@ -101,21 +101,30 @@ def power_law_profile(y, depth, u_max, m=6.0):
     return u_max * eta ** (1.0 / m)
 
 
-def fit_power_law(y, u, depth, u_max=None):
-    """Least-squares index m of eq. (21) for a computed profile (the paper's Fig. 7):
-    minimises sum (u/U_max - (y/d)^(1/m))^2 over m in [1, 50], with U_max the
-    profile's largest value unless given."""
+def power_law_amplitude(y, u, depth, m):
+    """The U_max that fits eq. (21) of index m to a profile best in least squares,
+    sum u phi / sum phi^2 with phi = (y/d)^(1/m) (the profile's own surface value
+    lies between samples, so it is fitted rather than read)."""
+    y, u = np.asarray(y, float), np.asarray(u, float)
+    ok = np.isfinite(u) & (y > 0)
+    phi = np.clip(y[ok] / depth, 0.0, 1.0) ** (1.0 / m)
+    return float((u[ok] * phi).sum() / (phi * phi).sum())
+
+
+def fit_power_law(y, u, depth):
+    """Least-squares fit of eq. (21), u = U_max (y/d)^(1/m), to a computed profile
+    (the paper's Fig. 7): m in [1, 50], U_max by power_law_amplitude for each m.
+    Returns (m, U_max)."""
     from scipy.optimize import minimize_scalar
     y, u = np.asarray(y, float), np.asarray(u, float)
     ok = np.isfinite(u) & (y > 0)
     y, u = y[ok], u[ok]
-    umax = float(u.max()) if u_max is None else float(u_max)
-    eta = np.clip(y / depth, 1e-12, 1.0)
 
     def cost(m):
-        return float(((u / umax - eta ** (1.0 / m)) ** 2).sum())
-    res = minimize_scalar(cost, bounds=(1.0, 50.0), method="bounded", options=dict(xatol=1e-4))
-    return float(res.x)
+        return float(((u - power_law_profile(y, depth, power_law_amplitude(y, u, depth, m), m))
+                      ** 2).sum())
+    res = minimize_scalar(cost, bounds=(1.0, 50.0), method="bounded", options=dict(xatol=1e-6))
+    return float(res.x), power_law_amplitude(y, u, depth, res.x)
 
 
 def log_law_profile(y, u_star, nu, kappa=0.41, b=5.2):

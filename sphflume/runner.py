@@ -74,10 +74,11 @@ class ProfileSampler:
 
 def reference_profile(case, y, depth, u):
     """The reference a channel profile is judged against: eq. (20) (laminar) or, with
-    a turbulence model, the smooth-bed power law eq. (21) with m = 6 scaled by the
-    computed profile's largest velocity (as the paper's Fig. 6-7 normalise by U_max)."""
+    a turbulence model, the smooth-bed power law eq. (21) with m = 6 and the U_max
+    that fits the computed profile best (the paper's Fig. 6-7 compare U/U_max)."""
     if case.turbulent:
-        return analysis.power_law_profile(y, depth, float(np.nanmax(u)), 6.0)
+        return analysis.power_law_profile(y, depth, analysis.power_law_amplitude(y, u, depth, 6.0),
+                                          6.0)
     return analysis.laminar_profile(y, depth, case.u_max)
 
 
@@ -249,11 +250,11 @@ def _finish(case, sim, sampler, out, wall, particle_steps):
             s.update(profile_l2_error=round(l2, 5), profile_max_error=round(linf, 5))
             title += f", L2 = {l2:.3f}"
         if case.turbulent and case.u_max > 0:
-            m = analysis.fit_power_law(y, u, depth)
+            m, u_m = analysis.fit_power_law(y, u, depth)
             u_log = analysis.log_law_profile(y, case.u_star, case.fluid.nu, KAPPA, LOG_B)
             l2_log, _ = analysis.profile_errors(u, u_log)
             s.update(fitted_m=round(m, 3), profile_l2_error_log_law=round(l2_log, 5))
-            u_fit = analysis.power_law_profile(y, depth, np.nanmax(u), m)
+            u_fit = analysis.power_law_profile(y, depth, u_m, m)
             extra = {"u_log_law": u_log, "u_power_fit": u_fit}
             plots = {f"log law (kappa = {KAPPA}, B = {LOG_B})": u_log,
                      f"eq. (21) fitted, m = {m:.2f}": u_fit}

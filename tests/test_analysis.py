@@ -1,4 +1,5 @@
 import numpy as np
+import pytest
 
 from sphflume import analysis
 
@@ -32,3 +33,24 @@ def test_interpolation_of_a_linear_field_near_a_cut_off_kernel():
 def test_profile_errors():
     l2, mx = analysis.profile_errors([1.1, 2.0], [1.0, 2.0])
     assert np.isclose(l2, 0.1 / np.sqrt(5)) and np.isclose(mx, 0.05)
+
+
+def test_power_law_fit_recovers_the_index():
+    """Eq. (21) sampled at the particle rows: the fit returns m and U_max exactly."""
+    y = (np.arange(40) + 0.5) * 0.005
+    for m in (2.9, 6.0, 11.0):
+        mf, uf = analysis.fit_power_law(y, analysis.power_law_profile(y, 0.2, 0.5, m), 0.2)
+        assert mf == pytest.approx(m, rel=1e-5) and uf == pytest.approx(0.5, rel=1e-6)
+
+
+def test_log_law_and_its_power_law_index():
+    """u+ = y+ below y+ = 11.1, ln(y+)/0.41 + 5.2 above; at Re ~ 1e5 the log law fits
+    eq. (21) with m = 8.4-8.8 (d = 0.1-0.4 m, the shipped turbulent cases), not 6."""
+    us, nu = 0.02, 1e-6
+    u = analysis.log_law_profile(np.array([5.0, 1e3]) * nu / us, us, nu)  # y+ = 5, 1000
+    assert u[0] == pytest.approx(us * 5.0, rel=1e-12)
+    assert u[1] == pytest.approx(us * (np.log(1e3) / 0.41 + 5.2), rel=1e-12)
+    for d, ustar in ((0.1, 0.02474), (0.2, 0.01971), (0.4, 0.00984)):
+        y = (np.arange(int(round(d / 0.005))) + 0.5) * 0.005
+        m, _ = analysis.fit_power_law(y, analysis.log_law_profile(y, ustar, nu), d)
+        assert 8.0 < m < 9.5

@@ -74,3 +74,16 @@ def test_a_drop_above_the_tank_falls_freely():
     for _ in range(50):
         sim.step()
     assert sim.parts.vel[i, 1] == pytest.approx(-9.81 * 0.05, rel=0.02)
+
+
+def test_still_water_over_a_mirror_bed(tmp_path):
+    """The same tank with the mirror bed (ghosts below the fluid, the side walls kept):
+    hydrostatic and at rest after 2 s (measured: bottom ratio 0.99977, profile L2
+    0.04%, max speed 4e-5 sqrt(g H))."""
+    c = C.load(ROOT / "cases" / "still-water.toml",
+               ["numerics.dx=0.01", "output.vtu=false", "bed.treatment=mirror"])
+    s = run(c, tmp_path, quiet=True)
+    assert s["status"] == "finished"
+    assert abs(s["bottom_pressure_ratio"] - 1) < 0.02
+    assert s["pressure_profile_l2_error"] < 0.02
+    assert s["speed_max_over_sqrt_gH"] < 0.01

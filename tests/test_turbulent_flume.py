@@ -1,0 +1,52 @@
+"""A shortened turbulent flume (cases/turbulent-d010.toml, 1 m at dx = 0.0125, 0.5 s):
+the SPS term and the mirror bed each leave a mark that a switched-off model cannot."""
+
+import numpy as np
+import pytest
+
+from sphflume import case as C
+from sphflume.particles import FLUID
+from sphflume.solver import Simulation
+
+from test_case import ROOT
+
+U_FEED = 0.54
+DX = 0.0125
+
+
+def _near_bed_u(*over):
+    c = C.load(ROOT / "cases" / "turbulent-d010.toml",
+               [f"numerics.dx={DX}", "flume.length=1.0", f"flow.feed_velocity={U_FEED}", *over])
+    sim = Simulation(c)
+    while sim.t < 0.5 - 1e-9:
+        sim.step()
+    P = sim.parts
+    f = (P.kind == FLUID) & (P.pos[:, 0] > 0.3) & (P.pos[:, 0] < 0.9)
+    bed = f & (P.pos[:, 1] < DX)
+    return float(P.vel[bed, 0].mean()), sim
+
+
+@pytest.fixture(scope="module")
+def runs():
+    return {k: _near_bed_u(*v) for k, v in {
+        "sps": ["turbulence.model=sps"], "none": ["turbulence.model=none"],
+        "mirror": ["bed.treatment=mirror"]}.items()}
+
+
+def test_sps_adds_the_bed_drag(runs):
+    """Next to the fixed bed the SPS eddy viscosity ((Cs dx)^2 |S| ~ 8e-5 m^2/s, 80 nu0)
+    slows the first row: measured 0.506 m/s with SPS, 0.538 m/s without, after 0.5 s."""
+    u_sps, sim = runs["sps"]
+    u_none, _ = runs["none"]
+    assert u_none - u_sps > 0.015
+    assert sim.nu_t.max() > 20 * sim.case.fluid.nu
+
+
+def test_free_slip_mirror_bed_has_no_drag(runs):
+    """The free-slip mirror bed leaves the first row at the feed velocity (it gains
+    g S0 t = 3 mm/s; measured 0.542 m/s), 7% faster than over the fixed bed."""
+    u_mirror, sim = runs["mirror"]
+    u_sps, _ = runs["sps"]
+    assert u_mirror > U_FEED - 0.002
+    assert u_mirror - u_sps > 0.02
+    assert sim.mirror is not None and sim.mirror.idx.size > 0
