@@ -1,10 +1,14 @@
-"""Throughput of the ISPH step on laminar-d010 (plug start, the flowing flume).
+"""Throughput of the ISPH step on the flowing flume (plug start): laminar-d010 by
+default, and the turbulent (SPS, fixed bed) and mirror-bed cases.
 
-Prints one line per case: case= particles= steps= wall_s= particle_steps_per_s=
-ppe_iters= dt= , after a warm-up (numba compilation and the first AMG set-up),
-then a profile of where the time goes (cProfile, top functions).
+Prints one line per case and dx: case= particles= steps= wall_s= particle_steps_per_s=
+ppe_iters= dt= ms_per_step= , after a warm-up (numba compilation and the first AMG
+set-up), then, with --profile, where the time goes (cProfile, top functions).
+`particles` counts the flow and its boundaries; a mirror bed's ghosts (remade every
+step) are not counted, their cost is in the wall time.
 
     OPENBLAS_NUM_THREADS=1 python benchmarks/throughput.py [--steps 500] [--dx 0.005 0.0025]
+        [--case laminar-d010 turbulent-d010 mirror-d010]
 """
 
 import argparse
@@ -26,8 +30,8 @@ from sphflume.solver import Simulation  # noqa: E402
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
 
-def bench(dx, steps, warmup, threads, profile, overrides):
-    c = C.load(os.path.join(ROOT, "cases", "laminar-d010.toml"), [f"numerics.dx={dx}", *overrides])
+def bench(name, dx, steps, warmup, threads, profile, overrides):
+    c = C.load(os.path.join(ROOT, "cases", f"{name}.toml"), [f"numerics.dx={dx}", *overrides])
     sim = Simulation(c)
     for _ in range(warmup):
         sim.step()
@@ -56,8 +60,9 @@ def bench(dx, steps, warmup, threads, profile, overrides):
         prof.disable()
     wall = time.perf_counter() - t0
     iters = (sim.ppe.total_iterations - it0) / max(sim.ppe.solves - n0, 1)
-    print(f"case=laminar-d010@dx={dx} particles={sim.n_active} steps={steps} wall_s={wall:.2f} "
+    print(f"case={name}@dx={dx} particles={sim.n_active} steps={steps} wall_s={wall:.2f} "
           f"particle_steps_per_s={ps / wall:.0f} ppe_iters={iters:.1f} dt={sim.dt:.2e} "
+          f"ms_per_step={wall / steps * 1e3:.1f} "
           f"threads={threads} ppe_tol={c.pressure.tol:g} openblas_threads=1", flush=True)
     with tempfile.TemporaryDirectory() as tmp:
         t = time.perf_counter()
@@ -76,13 +81,16 @@ def main():
     ap.add_argument("--warmup", type=int, default=50)
     ap.add_argument("--dx", type=float, nargs="+", default=[0.005, 0.0025])
     ap.add_argument("--threads", type=int, default=2)
+    ap.add_argument("--case", nargs="+", default=["laminar-d010"],
+                    help="case names in cases/, e.g. turbulent-d010 mirror-d010")
     ap.add_argument("--profile", action="store_true", help="print where the time goes")
     ap.add_argument("--set", action="append", default=[], help="case override, e.g. numerics.dt=2e-4")
     a = ap.parse_args()
     numba.set_num_threads(min(a.threads, numba.config.NUMBA_NUM_THREADS))
     with threadpool_limits(1):
-        for dx in a.dx:
-            bench(dx, a.steps, a.warmup, a.threads, a.profile, a.set)
+        for name in a.case:
+            for dx in a.dx:
+                bench(name, dx, a.steps, a.warmup, a.threads, a.profile, a.set)
 
 
 if __name__ == "__main__":

@@ -1,4 +1,4 @@
-"""Command line: `sphflume run CASE [--set K=V]... [--out DIR] [--force]`,
+"""Command line: `sphflume run CASE [--set K=V]... [--out DIR] [--force] [--restart-from CKPT]`,
 `sphflume resume DIR`, `sphflume check CASE`, `sphflume fields`.
 
 Exit codes: 0 finished, 2 bad input, 3 numerical failure, 130 interrupted.
@@ -28,6 +28,9 @@ def main(argv=None):
     r.add_argument("--quiet", action="store_true", help="no progress bar")
     r.add_argument("--force", action="store_true",
                    help="replace the results of another run in the output folder")
+    r.add_argument("--restart-from", default=None, metavar="CHECKPOINT",
+                   help="start from the flow state of another run's checkpoint.npz (same "
+                   "geometry), e.g. to continue a developed flow with another dt")
     rs = sub.add_parser("resume", help="continue a stopped, interrupted or killed run")
     rs.add_argument("dir", help="the run's output folder (holds case.toml, checkpoint.npz)")
     rs.add_argument("--quiet", action="store_true", help="no progress bar")
@@ -55,6 +58,7 @@ def main(argv=None):
         except (OSError, ValueError):
             pass  # no or unreadable summary: the checkpoint decides
         args.case, args.set, args.out, args.force = str(d / "case.toml"), [], str(d), False
+        args.restart_from = None
     try:
         case = load(args.case, args.set)
     except CaseError as e:
@@ -66,11 +70,17 @@ def main(argv=None):
         import tomli_w
         print(tomli_w.dumps(case.to_dict()))
         return 0
-    from .runner import OutputExists, run
+    from .runner import OutputExists, RestartError, run
+    if args.restart_from is not None:
+        from pathlib import Path
+        if not Path(args.restart_from).is_file():
+            print(f"sphflume: bad input: --restart-from = {args.restart_from!r}: no such file",
+                  file=sys.stderr)
+            return 2
     try:
         summary = run(case, args.out, quiet=args.quiet, resume=args.cmd == "resume",
-                      force=args.force)
-    except OutputExists as e:
+                      force=args.force, restart=args.restart_from)
+    except (OutputExists, RestartError) as e:
         print(f"sphflume: bad input: {e}", file=sys.stderr)
         return 2
     out = summary["output_dir"]

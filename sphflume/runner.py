@@ -101,9 +101,15 @@ def _prepare(out, force):
             (out / name).unlink(missing_ok=True)
 
 
-def run(case, out_dir=None, quiet=False, progress=True, resume=False, force=False):
-    """Run a case into out_dir (or, resume=True, continue the run checkpointed there);
-    returns the summary dict."""
+class RestartError(ValueError):
+    """A --restart-from checkpoint that does not fit the case."""
+
+
+def run(case, out_dir=None, quiet=False, progress=True, resume=False, force=False,
+        restart=None):
+    """Run a case into out_dir (or, resume=True, continue the run checkpointed there;
+    or, restart = a checkpoint.npz of another run, start from that run's flow state with
+    this case's settings, e.g. another dt); returns the summary dict."""
     _threads(case.run.threads)
     out = Path(out_dir or Path("results") / case.case.name)
     if not resume:
@@ -126,6 +132,8 @@ def run(case, out_dir=None, quiet=False, progress=True, resume=False, force=Fals
         st = checkpoint.load(out / "checkpoint.npz", sim)
         st["resumed"] += 1
         sampler.restore(st["sampler"])
+    elif restart is not None:
+        _restart(sim, restart, case, st)
     ckpt_every = case.output.checkpoint_interval or case.output.interval
     summary = dict(case=case.case.name, status="running", output_dir=str(out))
     output.write_json(out / "summary.json", summary)
@@ -213,6 +221,26 @@ def run(case, out_dir=None, quiet=False, progress=True, resume=False, force=Fals
         summary["reason"] = reason
     output.write_json(out / "summary.json", summary)
     return summary
+
+
+def _restart(sim, path, case, st):
+    """Load another run's flow state into sim (a fresh run from there: new history,
+    profile average and outputs; simulated time goes on from the checkpoint's)."""
+    n_boundary = sim.parts.n_boundary
+    try:
+        checkpoint.load(path, sim)
+    except (OSError, ValueError, KeyError) as e:
+        raise RestartError(f"--restart-from = {str(path)!r}: not a sphflume checkpoint ({e})") from None
+    if sim.parts.n_boundary != n_boundary:
+        raise RestartError(f"--restart-from = {str(path)!r}: its geometry ({sim.parts.n_boundary} "
+                           f"boundary particles) is not this case's ({n_boundary}): flume, bed, "
+                           "depth and dx must be the same")
+    if sim.t >= case.run.t_end:
+        raise RestartError(f"--restart-from = {str(path)!r}: it is at t = {sim.t:g} s, not before "
+                           f"run.t_end = {case.run.t_end:g} s")
+    sim.ppe.total_iterations = sim.ppe.solves = sim.ppe.rebuilds = 0
+    sim.dt = None
+    st.update(next_out=sim.t, next_ckpt=sim.t)
 
 
 def _finish(case, sim, sampler, out, wall, particle_steps):

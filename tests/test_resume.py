@@ -147,3 +147,22 @@ def test_a_kill_while_writing_leaves_only_complete_files(tmp_path):
     # temporaries of the interrupted write may remain; they are hidden and never listed
     listed = set(re.findall(r'file="([^"]+)"', (d / "particles.pvd").read_text()))
     assert all(not f.startswith(".") for f in listed)
+
+
+def test_restart_from_another_runs_checkpoint(reference, tmp_path):
+    """--restart-from starts a new run from a finished run's flow state with other
+    settings (here the paper's fixed dt); another geometry is bad input (exit 2)."""
+    ck = os.path.join(reference["output_dir"], "checkpoint.npz")
+    d = tmp_path / "fixed"
+    r = _cli("run", *CASE, "--set", "run.t_end=0.7", "--set", "numerics.dt=1e-3",
+             "--set", "output.average_window=0.05", "--restart-from", ck, "--out", str(d))
+    assert r.returncode == 0, r.stderr
+    s = json.loads((d / "summary.json").read_text())
+    with np.load(ck) as z:
+        t0 = json.loads(str(z["meta"]))["sim"]["t"]
+    assert s["status"] == "finished" and s["t_end_s"] == pytest.approx(0.7)
+    assert s["dt_last_s"] == 1e-3 and t0 < 0.7
+    assert s["particle_balance"] == 0
+    r = _cli("run", *CASE, "--set", "numerics.dx=0.01", "--restart-from", ck,
+             "--out", str(tmp_path / "other"))
+    assert r.returncode == 2 and "geometry" in r.stderr and "Traceback" not in r.stderr

@@ -1,7 +1,6 @@
 """A shortened turbulent flume (cases/turbulent-d010.toml, 1 m at dx = 0.0125, 0.5 s):
 the SPS term and the mirror bed each leave a mark that a switched-off model cannot."""
 
-import numpy as np
 import pytest
 
 from sphflume import case as C
