@@ -129,6 +129,9 @@ class Pressure:
     tol: float = F(1e-6, "relative residual the PPE is solved to", "-", lo=1e-14, hi=1e-2)
     maxiter: int = F(500, "largest number of CG iterations", "-", lo=1, hi=100000)
     rebuild_every: int = F(1, "steps between AMG hierarchy rebuilds", "-", lo=1, hi=100000)
+    amg: str = F("smoothed-aggregation", "AMG preconditioner of 'amg-cg' (pyamg): "
+                 "'smoothed-aggregation' or 'ruge-stuben' (classical AMG)",
+                 choices=("smoothed-aggregation", "ruge-stuben"))
     source: str = F("mixed", "PPE source: 'density' (the paper's eq. 12, rho* at r*), "
                     "'divergence' (div u*/dt) or 'mixed' (div u*/dt + alpha density term, "
                     "Asai et al. 2012)", choices=("density", "divergence", "mixed"))

@@ -67,6 +67,36 @@ def geometry(indptr, jj, rx, ry, fij, vol):
 
 
 @njit(cache=True, parallel=True)
+def kernel_sum(indptr, jj, wij, f):
+    """sum_b f_b W_ab over each particle's neighbours (self excluded), for the columns
+    of f (N, k)."""
+    n = indptr.shape[0] - 1
+    nc = f.shape[1]
+    out = np.zeros((n, nc))
+    for a in prange(n):
+        for k in range(indptr[a], indptr[a + 1]):
+            b = jj[k]
+            for c in range(nc):
+                out[a, c] += wij[k] * f[b, c]
+    return out
+
+
+@njit(cache=True, parallel=True)
+def any_neighbour(indptr, jj, mask):
+    """True where the particle or one of its neighbours is in mask."""
+    n = indptr.shape[0] - 1
+    out = mask.copy()
+    for a in prange(n):
+        if out[a]:
+            continue
+        for k in range(indptr[a], indptr[a + 1]):
+            if mask[jj[k]]:
+                out[a] = True
+                break
+    return out
+
+
+@njit(cache=True, parallel=True)
 def summation_density(indptr, wij, m, h):
     """Summation density eq. (14), rho_a = sum_b m_b W_ab (self included)."""
     n = indptr.shape[0] - 1

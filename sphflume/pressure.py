@@ -135,15 +135,19 @@ def assemble(nb, m, rho, h, role, pvalue, src, partner=None, off=None):
 class PressureSolver:
     """One interface for the PPE solvers.
 
-    method "amg-cg": conjugate gradients preconditioned by a pyamg smoothed-
-    aggregation V-cycle, warm-started from the last pressure; the hierarchy is
+    method "amg-cg": conjugate gradients preconditioned by a pyamg V-cycle (amg
+    "smoothed-aggregation" or "ruge-stuben"), warm-started from the last pressure; the hierarchy is
     reused while the system size is unchanged, rebuilt every `rebuild_every`
     steps or when iterations double. method "direct": sparse LU (small problems).
     """
 
-    def __init__(self, method="amg-cg", tol=1e-6, maxiter=500, rebuild_every=50):
+    def __init__(self, method="amg-cg", tol=1e-6, maxiter=500, rebuild_every=50,
+                 amg="smoothed-aggregation"):
         if method not in ("amg-cg", "direct"):
             raise ValueError(f"unknown PPE solver {method!r}")
+        if amg not in ("smoothed-aggregation", "ruge-stuben"):
+            raise ValueError(f"unknown AMG method {amg!r}")
+        self.amg = amg
         self.method, self.tol, self.maxiter, self.rebuild_every = method, tol, maxiter, rebuild_every
         self._ml = None
         self._M = None
@@ -168,8 +172,11 @@ class PressureSolver:
         try:
             # coarse level by splu, not the default pinv: pinv takes a dense SVD of the
             # coarsest level (up to 500 x 500, ~0.1 s) at the first solve after each build
-            self._ml = pyamg.smoothed_aggregation_solver(A, symmetry="symmetric",
-                                                         max_coarse=500, coarse_solver="splu")
+            if self.amg == "ruge-stuben":
+                self._ml = pyamg.ruge_stuben_solver(A, max_coarse=500, coarse_solver="splu")
+            else:
+                self._ml = pyamg.smoothed_aggregation_solver(A, symmetry="symmetric",
+                                                             max_coarse=500, coarse_solver="splu")
         finally:
             np.random.set_state(state)
         self._M = self._ml.aspreconditioner(cycle="V")

@@ -23,10 +23,9 @@ from .particles import DUMMY, FLUID, INFLOW_DUMMY, INLET, MIRROR, OUTFLOW
 from .pressure import DIRICHLET, EXCLUDED, MIRRORED, UNKNOWN, PressureSolver, assemble
 
 
-def _row_sum(nb, pair_values):
-    """Sum of a per-pair quantity over each particle's neighbours (CSR rows)."""
-    c = np.concatenate([[0.0], np.cumsum(pair_values, dtype=float)])
-    return c[nb.indptr[1:]] - c[nb.indptr[:-1]]
+def _kernel_sum(nb, *fields):
+    """sum_b f_b W_ab for each field f (N,), as one (N, k) array."""
+    return op.kernel_sum(nb.indptr, nb.j, nb.wij, np.column_stack(fields).astype(float))
 
 
 class SimulationError(RuntimeError):
@@ -46,7 +45,7 @@ class Simulation:
         self.dt = None
         self.acc_max = math.hypot(self.gx, self.gy)
         pc = case.pressure
-        self.ppe = PressureSolver(pc.solver, pc.tol, pc.maxiter, pc.rebuild_every)
+        self.ppe = PressureSolver(pc.solver, pc.tol, pc.maxiter, pc.rebuild_every, pc.amg)
         channel = case.flume.type == "channel"
         self.piston = Piston(self.info, case) if channel else None
         self.outflow = Outflow(self.info, case) if channel else None
@@ -314,7 +313,7 @@ class Simulation:
     def _kernel_fill(self, nb, vol):
         """sum_b V_b W_ab + V_a W(0) with lattice volumes: 1 in a full kernel, 0.94 for a
         particle of the top row of a flat surface, 0.32 (h = 1.2 dx) for one alone."""
-        return _row_sum(nb, vol[nb.j] * nb.wij) + vol * w(0.0, self.h)
+        return _kernel_sum(nb, vol)[:, 0] + vol * w(0.0, self.h)
 
     def _shift_normal(self, nb, surf, normal):
         """Directions removed from the shift: 'none' (no shifting at the surface, the
@@ -330,8 +329,7 @@ class Simulation:
         """Unit surface normal at particles within a kernel of the free surface: the
         kernel-weighted mean of the free-surface particles' normals (0 elsewhere)."""
         s = np.where(surf, 1.0, 0.0)
-        ws = s[nb.j] * nb.wij
-        n = np.stack([_row_sum(nb, ws * normal[nb.j, 0]), _row_sum(nb, ws * normal[nb.j, 1])], 1)
+        n = _kernel_sum(nb, s * normal[:, 0], s * normal[:, 1])
         n += (s * w(0.0, h))[:, None] * normal  # self term, same scale as the neighbours'
         g = np.sqrt((n ** 2).sum(1))
         return np.where(g[:, None] > 1e-12, n / np.maximum(g, 1e-300)[:, None], 0.0)
@@ -343,14 +341,14 @@ class Simulation:
         k = self.parts.kind
         fw = np.where((k == FLUID) | (k == OUTFLOW) | (k == INLET), vol, 0.0)
         den = self._kernel_fill(nb, fw)
-        num = _row_sum(nb, fw[nb.j] * nb.wij * vel[nb.j, 1]) + fw * w(0.0, self.h) * vel[:, 1]
+        num = _kernel_sum(nb, fw * vel[:, 1])[:, 0] + fw * w(0.0, self.h) * vel[:, 1]
         vbar = num / np.maximum(den, 1e-300)
         vel[sel, 1] += beta * (vbar[sel] - vel[sel, 1])
 
     @staticmethod
     def _near_surface(nb, surf):
         """Particles that are free surface or have a free-surface neighbour."""
-        return surf | (_row_sum(nb, surf[nb.j]) > 0)
+        return op.any_neighbour(nb.indptr, nb.j, np.ascontiguousarray(surf, np.bool_))
 
     def hydrostatic_pressure(self):
         """P_h = rho0 |g_y| (eta_ref - y): the hydrostatic pressure below the flat

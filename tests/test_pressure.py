@@ -32,14 +32,15 @@ def test_ppe_manufactured_solution_converges():
     assert order > 0.2
 
 
-def test_direct_and_amg_agree():
+@pytest.mark.parametrize("amg", ["smoothed-aggregation", "ruge-stuben"])
+def test_direct_and_amg_agree(amg):
     c = Cloud(n=20)
     n = len(c.pos)
     role = np.where(c.inner, UNKNOWN, DIRICHLET).astype(np.int8)
     rhs = np.random.default_rng(0).normal(size=n)
     A, b = assemble(c.nb, c.m, np.full(n, c.rho0), c.h, role, np.zeros(n), rhs)
     assert abs(A - A.T).max() < 1e-12 * abs(A).max()  # symmetric by construction
-    p1 = PressureSolver("amg-cg", tol=1e-10).solve(A, b)
+    p1 = PressureSolver("amg-cg", tol=1e-10, amg=amg).solve(A, b)
     p2 = PressureSolver("direct").solve(A, b)
     assert np.abs(p1 - p2).max() < 1e-7 * np.abs(p2).max()
 
