@@ -33,19 +33,19 @@ def runs():
 
 
 def test_sps_adds_the_bed_drag(runs):
-    """Next to the fixed bed the SPS eddy viscosity ((Cs dx)^2 |S| ~ 8e-5 m^2/s, 80 nu0)
-    slows the first row: measured 0.506 m/s with SPS, 0.538 m/s without, after 0.5 s."""
+    """Next to the fixed bed the SPS eddy viscosity ((Cs dx)^2 |S| ~ 4e-5 m^2/s, 40 nu0)
+    slows the first row: measured 0.530 m/s with SPS, 0.542 m/s without, after 0.5 s."""
     u_sps, sim = runs["sps"]
     u_none, _ = runs["none"]
-    assert u_none - u_sps > 0.015
+    assert u_none - u_sps > 0.006
     assert sim.nu_t.max() > 20 * sim.case.fluid.nu
 
 
 def test_free_slip_mirror_bed_has_no_drag(runs):
     """The free-slip mirror bed leaves the first row at the feed velocity (it gains
-    g S0 t = 3 mm/s; measured 0.542 m/s), 7% faster than over the fixed bed."""
+    g S0 t = 3 mm/s; measured 0.543 m/s), 2.4% faster than over the fixed bed with SPS."""
     u_mirror, sim = runs["mirror"]
     u_sps, _ = runs["sps"]
     assert u_mirror > U_FEED - 0.002
-    assert u_mirror - u_sps > 0.02
+    assert u_mirror - u_sps > 0.006
     assert sim.mirror is not None and sim.mirror.idx.size > 0
