@@ -141,10 +141,13 @@ def shepard_fluid_velocity(indptr, jj, wij, kind, vel, wall_vel, mode, n_boundar
 
 
 @njit(cache=True, parallel=True)
-def predictor_acceleration(indptr, jj, rx, ry, r, fij, m, rho, vel_b, kind, nu, h, gx, gy):
-    """g + nu0 lap(u), the laminar viscous term eq. (19) (Morris et al. 1997),
-    for FLUID particles; zero for all others. vel_b holds the velocities that
-    boundary particles present (see shepard_fluid_velocity)."""
+def predictor_acceleration(indptr, jj, rx, ry, r, fij, m, rho, vel_b, kind, nu, h, gx, gy,
+                           T=None):
+    """g + nu0 lap(u), the laminar viscous term eq. (19) (Morris et al. 1997), plus, if
+    T (tau/rho as (xx, xy, yy) rows) is given, the SPS stress divergence eq. (17),
+    sum_b m_b (tau_a/rho_a^2 + tau_b/rho_b^2) . grad_a W_ab with tau = rho T; for FLUID
+    particles, zero for all others. vel_b holds the velocities that boundary particles
+    present (see shepard_fluid_velocity)."""
     n = indptr.shape[0] - 1
     acc = np.zeros((n, 2))
     eta2 = ETA2 * h * h
@@ -158,6 +161,14 @@ def predictor_acceleration(indptr, jj, rx, ry, r, fij, m, rho, vel_b, kind, nu, 
             c = 4.0 * m * nu * (r[k] * r[k] * fij[k]) / ((rho[a] + rho[b]) * (r[k] * r[k] + eta2))
             ax += c * (vel_b[a, 0] - vel_b[b, 0])
             ay += c * (vel_b[a, 1] - vel_b[b, 1])
+            if T is not None:
+                cxx = T[a, 0] / rho[a] + T[b, 0] / rho[b]
+                cxy = T[a, 1] / rho[a] + T[b, 1] / rho[b]
+                cyy = T[a, 2] / rho[a] + T[b, 2] / rho[b]
+                wx = m * rx[k] * fij[k]
+                wy = m * ry[k] * fij[k]
+                ax += cxx * wx + cxy * wy
+                ay += cxy * wx + cyy * wy
         acc[a, 0] = gx + ax
         acc[a, 1] = gy + ay
     return acc

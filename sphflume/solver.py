@@ -128,10 +128,9 @@ class Simulation:
         mode = 1 if c.bed.wall_velocity == "extrapolated" else 0
         vb = op.shepard_fluid_velocity(nb.indptr, nb.j, nb.wij, kind, P.vel, P.vel, mode,
                                        P.n_boundary)
+        T = self._sps_stress(nb, args, vol, L, vb) if c.turbulent else None
         acc = op.predictor_acceleration(*args, nb.r, nb.fij, m, rho, vb, kind, c.fluid.nu, h,
-                                        self.gx, self.gy)
-        if c.turbulent:
-            acc += self._sps(nb, args, vol, L, vb, rho)
+                                        self.gx, self.gy, T)
         ph = None
         if pc.hydrostatic:
             ph = self.hydrostatic_pressure()
@@ -247,11 +246,11 @@ class Simulation:
         self._health()
         return dt
 
-    def _sps(self, nb, args, vol, L, vel, rho):
-        """SPS stress divergence eq. (17) from eqs. (3)-(4); stores nu_T. The strain
-        rate is the corrected gradient of the velocities the particles present (the
-        viscous term's); dummies take their wall partner's, ghosts their source's
-        reflected (mirror bed)."""
+    def _sps_stress(self, nb, args, vol, L, vel):
+        """SPS stress tau/rho of eqs. (3)-(4) (its divergence, eq. 17, is summed in the
+        predictor); stores nu_T. The strain rate is the corrected gradient of the
+        velocities the particles present (the viscous term's); dummies take their wall
+        partner's, ghosts their source's reflected (mirror bed)."""
         P, tc = self.parts, self.case.turbulence
         G = op.velocity_gradient(*args, nb.fij, vol, L, vel)
         dum = (P.kind == DUMMY) | (P.kind == INFLOW_DUMMY)
@@ -259,7 +258,7 @@ class Simulation:
         if self.mirror is not None:
             self.mirror.reflect_gradient(G)
         T, self.nu_t = turbulence.sps_stress(G, (tc.cs * self.dx) ** 2, tc.ci * self.dx ** 2)
-        return turbulence.sps_acceleration(*args, nb.fij, self.m, rho, T, P.kind)
+        return T
 
     def point_fields(self):
         """Per-particle fields beyond the state, for the snapshots (N,)."""

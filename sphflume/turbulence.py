@@ -1,11 +1,11 @@
-"""Sub-particle-scale (SPS) turbulence, Gotoh et al. (2001): the paper's eqs. (3), (4)
-and (17). The strain rate comes from the kernel-gradient-corrected velocity gradient
-(exact for linear fields, so a rigid-body motion gives nu_T = 0 to round-off)."""
+"""Sub-particle-scale (SPS) turbulence, Gotoh et al. (2001): the stress of the paper's
+eqs. (3)-(4); its divergence eq. (17) is summed in operators.predictor_acceleration. The
+strain rate comes from the kernel-gradient-corrected velocity gradient (exact for linear
+fields, so a rigid-body motion gives nu_T = 0 to round-off)."""
 
 import numpy as np
 from numba import njit, prange
 
-from .particles import FLUID
 
 
 @njit(cache=True, parallel=True)
@@ -29,28 +29,3 @@ def sps_stress(G, cs_dx2, ci_dx2):
         T[a, 2] = 2.0 * nu * syy - 2.0 / 3.0 * k
         nut[a] = nu
     return T, nut
-
-
-@njit(cache=True, parallel=True)
-def sps_acceleration(indptr, jj, rx, ry, fij, m, rho, T, kind):
-    """Eq. (17): (div tau / rho)_a = sum_b m_b (tau_a/rho_a^2 + tau_b/rho_b^2) . grad_a W_ab,
-    with tau = rho T; for FLUID particles, zero elsewhere."""
-    n = indptr.shape[0] - 1
-    acc = np.zeros((n, 2))
-    for a in prange(n):
-        if kind[a] != FLUID:
-            continue
-        ax = 0.0
-        ay = 0.0
-        for k in range(indptr[a], indptr[a + 1]):
-            b = jj[k]
-            cxx = T[a, 0] / rho[a] + T[b, 0] / rho[b]
-            cxy = T[a, 1] / rho[a] + T[b, 1] / rho[b]
-            cyy = T[a, 2] / rho[a] + T[b, 2] / rho[b]
-            gx = m * rx[k] * fij[k]
-            gy = m * ry[k] * fij[k]
-            ax += cxx * gx + cxy * gy
-            ay += cxy * gx + cyy * gy
-        acc[a, 0] = ax
-        acc[a, 1] = ay
-    return acc

@@ -37,16 +37,22 @@ def test_still_water_stays_at_rest(tank):
     assert s["speed_rms_over_sqrt_gH"] < 0.001
 
 
+def _hydrostatic_run(out, *over):
+    """The tank at dx = 0.01 with overrides: finished, bottom pressure and profile
+    within 2% of hydrostatic; returns the summary."""
+    c = C.load(ROOT / "cases" / "still-water.toml", ["numerics.dx=0.01", "output.vtu=false", *over])
+    s = run(c, out, quiet=True)
+    assert s["status"] == "finished"
+    assert abs(s["bottom_pressure_ratio"] - 1) < 0.02
+    assert s["pressure_profile_l2_error"] < 0.02
+    return s
+
+
 def test_perturbed_still_water_settles(tmp_path):
     """Start 10% of dx off the lattice: the tank must stay hydrostatic and bounded (the
     perturbation leaves small surface waves: measured max 2.4-3.4%, rms 0.3-0.4% of
     sqrt(g H) over 2-3 s, with no growth)."""
-    c = C.load(ROOT / "cases" / "still-water.toml",
-               ["numerics.dx=0.01", "output.vtu=false", "flow.jitter=0.1"])
-    s = run(c, tmp_path, quiet=True)
-    assert s["status"] == "finished"
-    assert abs(s["bottom_pressure_ratio"] - 1) < 0.02
-    assert s["pressure_profile_l2_error"] < 0.02
+    s = _hydrostatic_run(tmp_path, "flow.jitter=0.1")
     assert s["speed_rms_over_sqrt_gH"] < 0.01
     assert s["speed_max_over_sqrt_gH"] < 0.05
 
@@ -80,10 +86,5 @@ def test_still_water_over_a_mirror_bed(tmp_path):
     """The same tank with the mirror bed (ghosts below the fluid, the side walls kept):
     hydrostatic and at rest after 2 s (measured: bottom ratio 0.99977, profile L2
     0.04%, max speed 4e-5 sqrt(g H))."""
-    c = C.load(ROOT / "cases" / "still-water.toml",
-               ["numerics.dx=0.01", "output.vtu=false", "bed.treatment=mirror"])
-    s = run(c, tmp_path, quiet=True)
-    assert s["status"] == "finished"
-    assert abs(s["bottom_pressure_ratio"] - 1) < 0.02
-    assert s["pressure_profile_l2_error"] < 0.02
+    s = _hydrostatic_run(tmp_path, "bed.treatment=mirror")
     assert s["speed_max_over_sqrt_gH"] < 0.01
