@@ -154,15 +154,15 @@ class Simulation:
         pval = np.where(open_bc, P.p, self.surface_pressure(normal))
         if ph is not None:
             pval = pval - ph
+        gy_p = self.gy if ph is None else 0.0  # P_h carries the vertical part
         off = None
         if mir is not None:
             # ghosts of dummies stay out of the operator, as the dummies do
             dum = np.isin(kind[mir.src], (DUMMY, INFLOW_DUMMY))
             role[mir.idx] = np.where(dum, EXCLUDED, MIRRORED)
-            gy = self.gy if ph is None else 0.0  # P_h carries the vertical part
-            d = P.pos[mir.idx] - P.pos[mir.src]
-            off = np.zeros(P.n)
-            off[mir.idx] = rho0 * (self.gx * d[:, 0] + gy * d[:, 1])
+            # a ghost's pressure offset from its source: the copy rule of the corrector's
+            # boundary_pressure applied to P = 0
+            off = op.boundary_pressure(np.zeros(P.n), kind, P.partner, P.pos, rho0, self.gx, gy_p)
         if pc.source == "density":
             pos_star = P.pos + dt * np.where((fluid | ghost)[:, None], ustar, P.vel)
             nbs = at_positions(nb, pos_star, h)
@@ -190,8 +190,7 @@ class Simulation:
         x0 = P.p if ph is None else P.p - ph
         p = self.ppe.solve(A, b, x0=x0, step=self.step_no)
         # dummies: P' of their wall partner (P_h carries the hydrostatic increment)
-        p = op.boundary_pressure(p, kind, P.partner, P.pos, rho0, self.gx,
-                                 self.gy if ph is None else 0.0)
+        p = op.boundary_pressure(p, kind, P.partner, P.pos, rho0, self.gx, gy_p)
         P.p = p if ph is None else p + ph
         P.p[dry] = 0.0  # air
 
