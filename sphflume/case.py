@@ -128,7 +128,8 @@ class Pressure:
     solver: str = F("amg-cg", "PPE solver", choices=("amg-cg", "direct"))
     tol: float = F(1e-6, "relative residual the PPE is solved to", "-", lo=1e-14, hi=1e-2)
     maxiter: int = F(500, "largest number of CG iterations", "-", lo=1, hi=100000)
-    rebuild_every: int = F(1, "steps between AMG hierarchy rebuilds", "-", lo=1, hi=100000)
+    rebuild_every: int = F(20, "steps between full AMG set-ups (the coarse operators are "
+                           "recomputed from the current matrix in between)", "-", lo=1, hi=100000)
     amg: str = F("smoothed-aggregation", "AMG preconditioner of 'amg-cg' (pyamg): "
                  "'smoothed-aggregation' or 'ruge-stuben' (classical AMG)",
                  choices=("smoothed-aggregation", "ruge-stuben"))

@@ -5,9 +5,9 @@ One file, `checkpoint.npz`, written atomically (a kill leaves the previous compl
 one): every particle array of the Simulation, the scalars of the Simulation, the
 piston, the outflow and the PPE solver, and the runner's own state (time-averaging
 accumulators, history, .pvd index, output counters) as one JSON string. The AMG
-hierarchy is not stored: with `pressure.rebuild_every = 1` (the default) it is
-rebuilt every step anyway; with a longer reuse the resumed run rebuilds it at once,
-so it is then equal to the uninterrupted run only to the PPE tolerance.
+hierarchy is stored as the matrix of its last full set-up: the set-up is a function of
+that matrix alone, so the resumed run rebuilds the same prolongators and goes on
+refreshing them exactly as the uninterrupted run does.
 """
 
 import hashlib
@@ -15,6 +15,7 @@ import io
 import json
 
 import numpy as np
+import scipy.sparse as sp
 
 from . import output
 
@@ -45,6 +46,9 @@ def save(path, sim, runner_state):
     arrays = {k: getattr(sim.parts, k) for k in ARRAYS}
     arrays["surface"] = sim.surface
     arrays["nu_t"] = sim.nu_t
+    A = sim.ppe._A_build
+    if A is not None:
+        arrays.update(ppe_data=A.data, ppe_indices=A.indices, ppe_indptr=A.indptr)
 
     def w(p):
         buf = io.BytesIO()
@@ -65,6 +69,11 @@ def load(path, sim):
             setattr(P, k, z[k].copy())
         sim.surface = z["surface"].copy()
         sim.nu_t = z["nu_t"].copy() if "nu_t" in z else np.zeros(P.n)
+        A_build = None
+        if "ppe_data" in z:
+            n = z["ppe_indptr"].size - 1
+            A_build = sp.csr_matrix((z["ppe_data"], z["ppe_indices"], z["ppe_indptr"]),
+                                    shape=(n, n))
     s = meta["sim"]
     sim.t, sim.step_no, sim.dt, sim.acc_max = s["t"], s["step_no"], s["dt"], s["acc_max"]
     sim.n_fluid0, sim.lost = s["n_fluid0"], s["lost"]
@@ -72,11 +81,13 @@ def load(path, sim):
     P.n_boundary, P.next_id, P.park, P._spot = (ps["n_boundary"], ps["next_id"],
                                                 tuple(ps["park"]), ps["spot"])
     q, ppe = s["ppe"], sim.ppe
+    ppe._ml = None
+    if A_build is not None:
+        ppe._build(A_build)
     ppe.last_iterations, ppe.last_residual = q["last_iterations"], q["last_residual"]
     ppe.total_iterations, ppe.solves, ppe.rebuilds = (q["total_iterations"], q["solves"],
                                                       q["rebuilds"])
     ppe._iters_at_build, ppe._age = q["iters_at_build"], q["age"]
-    ppe._ml = None  # rebuilt on the next solve
     if sim.piston is not None:
         sim.piston.created = s["piston_created"]
         sim.outflow.deleted = s["outflow_deleted"]

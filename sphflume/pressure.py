@@ -136,9 +136,13 @@ class PressureSolver:
     """One interface for the PPE solvers.
 
     method "amg-cg": conjugate gradients preconditioned by a pyamg V-cycle (amg
-    "smoothed-aggregation" or "ruge-stuben"), warm-started from the last pressure; the hierarchy is
-    reused while the system size is unchanged, rebuilt every `rebuild_every`
-    steps or when iterations double. method "direct": sparse LU (small problems).
+    "smoothed-aggregation" or "ruge-stuben"), warm-started from the last pressure. The
+    full set-up (strength, aggregation, prolongators) runs every `rebuild_every` steps,
+    when the system size changes, or when the iterations grow past 1.5x (+2) those after
+    the last set-up; in the steps between, the prolongators are kept and only the coarse
+    operators are recomputed from the current matrix (Galerkin products R A P, a fresh
+    coarse LU), which is a quarter of the set-up's cost and keeps the V-cycle matched to
+    the matrix it preconditions. method "direct": sparse LU (small problems).
     """
 
     def __init__(self, method="amg-cg", tol=1e-6, maxiter=500, rebuild_every=50,
@@ -151,6 +155,7 @@ class PressureSolver:
         self.method, self.tol, self.maxiter, self.rebuild_every = method, tol, maxiter, rebuild_every
         self._ml = None
         self._M = None
+        self._A_build = None  # the matrix of the last full set-up (kept for a resume)
         self._n = -1
         self._age = 0
         self._iters_at_build = 0
@@ -167,6 +172,9 @@ class PressureSolver:
         # pyamg estimates spectral radii from numpy's global random generator: seed it
         # for the build, so the hierarchy is a function of A alone (a resumed run then
         # rebuilds it bit for bit), and give the caller's generator state back
+        # a copy as given: pyamg sorts the indices in place, and the aggregation depends
+        # on their order
+        self._A_build = A.copy()
         state = np.random.get_state()
         np.random.seed(20150101)
         try:
@@ -183,6 +191,17 @@ class PressureSolver:
         self._n = A.shape[0]
         self._age = 0
         self.rebuilds += 1
+        self.setup_seconds += time.perf_counter() - t0
+
+    def _refresh(self, A):
+        """Coarse operators of the current A through the kept prolongators (Galerkin)."""
+        import pyamg
+        t0 = time.perf_counter()
+        ml = self._ml
+        ml.levels[0].A = A
+        for fine, coarse in zip(ml.levels[:-1], ml.levels[1:]):
+            coarse.A = sp.csr_matrix(fine.R @ (fine.A @ fine.P))
+        ml.coarse_solver = pyamg.multilevel.coarse_grid_solver("splu")
         self.setup_seconds += time.perf_counter() - t0
 
     def solve(self, A, b, x0=None, step=0):
@@ -202,6 +221,8 @@ class PressureSolver:
             if stale or (self._iters_at_build and self.last_iterations > 1.5 * self._iters_at_build + 2):
                 self._build(A)
                 stale = True
+            else:
+                self._refresh(A)
             self._age += 1
             its = 0
 

@@ -52,3 +52,31 @@ def test_non_convergence_raises_a_named_error():
     A, b = assemble(c.nb, c.m, np.full(n, c.rho0), c.h, role, np.zeros(n), np.ones(n))
     with pytest.raises(PPEError, match="step 17"):
         PressureSolver("amg-cg", tol=1e-12, maxiter=1).solve(A, b, step=17)
+
+
+def test_kept_prolongators_with_refreshed_coarse_operators():
+    """Between full AMG set-ups the coarse operators are recomputed from the current
+    matrix (R A P): the solution is the new system's, in as few iterations as a fresh
+    set-up needs (+2)."""
+    c = Cloud(n=40)
+    n = len(c.pos)
+    rng = np.random.default_rng(1)
+    role1 = np.where(c.inner, UNKNOWN, DIRICHLET).astype(np.int8)
+    # the next step: other densities, and a patch of the interior turned free surface
+    role2 = role1.copy()
+    role2[(c.pos[:, 0] < 0.3 * c.pos[:, 0].max()) & c.inner] = DIRICHLET
+    rho2 = c.rho0 * (1.0 + 0.05 * rng.uniform(-1, 1, n))
+    A1, b1 = assemble(c.nb, c.m, np.full(n, c.rho0), c.h, role1, np.zeros(n), rng.normal(size=n))
+    A2, b2 = assemble(c.nb, c.m, rho2, c.h, role2, np.zeros(n), rng.normal(size=n))
+    s = PressureSolver("amg-cg", tol=1e-10, rebuild_every=20)
+    s.solve(A1, b1)
+    p = s.solve(A2, b2)
+    assert s.rebuilds == 1 and len(s._ml.levels) >= 2
+    L0, L1 = s._ml.levels[0], s._ml.levels[1]
+    assert abs(L1.A - L0.R @ (A2 @ L0.P)).max() < 1e-12 * abs(L1.A).max()
+    p_direct = PressureSolver("direct").solve(A2, b2)
+    assert np.abs(p - p_direct).max() < 1e-7 * np.abs(p_direct).max()
+    fresh = PressureSolver("amg-cg", tol=1e-10)
+    fresh.solve(A2, b2)
+    print(f"iterations: refreshed {s.last_iterations}, fresh set-up {fresh.last_iterations}")
+    assert s.last_iterations <= fresh.last_iterations + 2

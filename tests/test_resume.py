@@ -14,8 +14,8 @@ import numpy as np
 import pytest
 
 CASE = ["cases/laminar-d010.toml", "--set", "numerics.dx=0.0125", "--set", "flume.length=1.0",
-        "--set", "run.t_end=0.6", "--set", "output.interval=0.2", "--set",
-        "output.checkpoint_interval=0.1", "--set", "output.average_window=0.3", "--quiet"]
+        "--set", "run.t_end=3.0", "--set", "output.interval=0.5", "--set",
+        "output.checkpoint_interval=0.1", "--set", "output.average_window=0.5", "--quiet"]
 ENV = dict(os.environ, OPENBLAS_NUM_THREADS="1")
 
 
@@ -154,14 +154,14 @@ def test_restart_from_another_runs_checkpoint(reference, tmp_path):
     settings (here the paper's fixed dt); another geometry is bad input (exit 2)."""
     ck = os.path.join(reference["output_dir"], "checkpoint.npz")
     d = tmp_path / "fixed"
-    r = _cli("run", *CASE, "--set", "run.t_end=0.7", "--set", "numerics.dt=1e-3",
+    r = _cli("run", *CASE, "--set", "run.t_end=3.1", "--set", "numerics.dt=1e-3",
              "--set", "output.average_window=0.05", "--restart-from", ck, "--out", str(d))
     assert r.returncode == 0, r.stderr
     s = json.loads((d / "summary.json").read_text())
     with np.load(ck) as z:
         t0 = json.loads(str(z["meta"]))["sim"]["t"]
-    assert s["status"] == "finished" and s["t_end_s"] == pytest.approx(0.7)
-    assert s["dt_last_s"] == 1e-3 and t0 < 0.7
+    assert s["status"] == "finished" and s["t_end_s"] == pytest.approx(3.1)
+    assert s["dt_last_s"] == 1e-3 and t0 < 3.1
     assert s["particle_balance"] == 0
     r = _cli("run", *CASE, "--set", "numerics.dx=0.01", "--restart-from", ck,
              "--out", str(tmp_path / "other"))
