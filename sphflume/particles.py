@@ -45,6 +45,8 @@ class Particles:
     park: tuple = (0.0, -1e3, 1.0, 1)  # x0, y, spacing, number of spots
     _spot: int = 0
 
+    GROW_MIN = 256  # fewest slots added when the arrays grow
+
     @property
     def n(self):
         return self.pos.shape[0]
@@ -58,15 +60,22 @@ class Particles:
         free = np.flatnonzero(self.kind == PARKED)[:k]
         extra = k - free.size
         if extra > 0:
+            # grow by a margin of parked slots: the PPE matrix has one row per slot, and
+            # each change of its size costs a full AMG set-up
             i0 = self.n
-            self.pos = np.concatenate([self.pos, np.zeros((extra, 2))])
-            self.vel = np.concatenate([self.vel, np.zeros((extra, 2))])
-            self.p = np.concatenate([self.p, np.zeros(extra)])
-            self.rho = np.concatenate([self.rho, np.zeros(extra)])
-            self.kind = np.concatenate([self.kind, np.zeros(extra, np.int8)])
-            self.pid = np.concatenate([self.pid, np.zeros(extra, np.int64)])
-            self.partner = np.concatenate([self.partner, np.full(extra, -1, np.int64)])
+            grow = max(extra, self.GROW_MIN, i0 // 50)
+            self.pos = np.concatenate([self.pos, np.zeros((grow, 2))])
+            self.vel = np.concatenate([self.vel, np.zeros((grow, 2))])
+            self.p = np.concatenate([self.p, np.zeros(grow)])
+            self.rho = np.concatenate([self.rho, np.zeros(grow)])
+            self.kind = np.concatenate([self.kind, np.zeros(grow, np.int8)])
+            self.pid = np.concatenate([self.pid, np.zeros(grow, np.int64)])
+            self.partner = np.concatenate([self.partner, np.full(grow, -1, np.int64)])
             free = np.concatenate([free, np.arange(i0, i0 + extra)])
+            if grow > extra:
+                spare = np.zeros(self.n, bool)
+                spare[i0 + extra:] = True
+                self.remove(spare)
         self.pos[free] = pos
         self.vel[free] = vel
         self.p[free] = 0.0 if p is None else p

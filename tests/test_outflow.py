@@ -65,3 +65,22 @@ def test_radiating_depth_is_low_passed_over_the_transit_time():
     _raise_outlet(sim, 0.004)
     out.update(sim.parts, q_in, 1e-3)
     assert abs((out.eta - c.flow.depth) - 0.004 * 1e-3 / out.tau) < 1e-9
+
+
+def test_particle_arrays_grow_by_a_margin_of_parked_slots():
+    """The inflow creates a column at a time; the arrays (and the PPE matrix, one row per
+    slot) grow in steps of at least GROW_MIN parked slots, not one column each."""
+    from sphflume.particles import FLUID, PARKED, Particles
+    n = 1000
+    P = Particles(pos=np.zeros((n, 2)), vel=np.zeros((n, 2)), p=np.zeros(n),
+                  rho=np.full(n, 1000.0), kind=np.full(n, FLUID, np.int8), pid=np.arange(n),
+                  partner=np.full(n, -1, np.int64), next_id=n, park=(0.0, -100.0, 1.0, 50))
+    sizes = set()
+    for _ in range(20):  # 20 columns of 12
+        idx = P.append(np.ones((12, 2)), np.zeros((12, 2)), FLUID)
+        assert (P.kind[idx] == FLUID).all() and (P.pid[idx] >= n).all()
+        sizes.add(P.n)
+    assert sizes == {n + Particles.GROW_MIN}
+    assert P.count(FLUID) == n + 240 and P.count(PARKED) == Particles.GROW_MIN - 240
+    assert (P.pos[P.kind == PARKED, 1] == -100.0).all()
+    assert len(set(P.pid[P.kind == FLUID])) == n + 240
