@@ -131,7 +131,8 @@ def build(case):
     n = pos.shape[0]
     parts = Particles(pos=pos, vel=np.zeros((n, 2)), p=np.zeros(n),
                       rho=np.full(n, case.fluid.rho0), kind=kind, pid=np.arange(n),
-                      partner=partner.astype(np.int64), n_boundary=nb, next_id=n)
+                      partner=partner.astype(np.int64), n_boundary=nb, next_id=n,
+                      park=(x_lo, ymin - 3 * h, 3 * h, max(int((x_hi - x_lo) / (3 * h)), 1)))
     u0 = case.flow.feed_velocity if (not tank and case.flow.start != "rest") else 0.0
     fk = np.where(fl[:, 0] > L, OUTFLOW, FLUID) if not tank else np.full(fl.shape[0], FLUID)
     for k in (FLUID, OUTFLOW):
@@ -149,8 +150,6 @@ def build(case):
     surf = bed_height(poly, 0.0) + depth
     wet = np.isin(parts.kind, (FLUID, OUTFLOW, WALL, INLET))
     parts.p[:] = np.where(wet, np.maximum(case.fluid.rho0 * g * (surf - parts.pos[:, 1]), 0.0), 0.0)
-    span = x_hi - x_lo
-    parts.park = (x_lo, ymin - 3 * h, 3 * h, max(int(span / (3 * h)), 1))
     info = dict(depth=depth, n_rows=n_rows, x_out=None if tank else L, poly=poly, piston=piston,
                 x_min=x_lo, x_max=x_hi, y_min=ymin, surface=surf)
     return parts, info

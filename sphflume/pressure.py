@@ -105,6 +105,16 @@ def _fill(indptr, jj, r, fij, m, rho, h, role, pvalue, src, partner, off, aptr, 
         aidx[s] = a
         adat[s] = diag if diag > 0.0 else 1.0
         rhs[a] = b_rhs
+        # columns in order: a sorted row halves the cost of a product or a sweep
+        for i in range(s + 1, q):
+            ci, vi = aidx[i], adat[i]
+            k = i - 1
+            while k >= s and aidx[k] > ci:
+                aidx[k + 1] = aidx[k]
+                adat[k + 1] = adat[k]
+                k -= 1
+            aidx[k + 1] = ci
+            adat[k + 1] = vi
 
 
 def assemble(nb, m, rho, h, role, pvalue, src, partner=None, off=None):
@@ -127,6 +137,7 @@ def assemble(nb, m, rho, h, role, pvalue, src, partner=None, off=None):
     _fill(nb.indptr, nb.j, nb.r, nb.fij, m, rho, h, role, pvalue, src, partner, off, aptr, aidx,
           adat, rhs)
     A = sp.csr_matrix((adat, aidx, aptr), shape=(n, n))
+    A.has_sorted_indices = True
     if mirrored:  # a source met directly and through its ghost: one entry
         A.sum_duplicates()
     return A, rhs
@@ -187,22 +198,55 @@ class PressureSolver:
                                                              max_coarse=500, coarse_solver="splu")
         finally:
             np.random.set_state(state)
-        self._M = self._ml.aspreconditioner(cycle="V")
+        lv = self._ml.levels
+        self._P = [sp.csr_matrix(lvl.P) for lvl in lv[:-1]]
+        self._R = [sp.csr_matrix(lvl.R) for lvl in lv[:-1]]
+        self._set_operators(A)
+        self._M = spla.LinearOperator(A.shape, matvec=self._vcycle, dtype=float)
         self._n = A.shape[0]
         self._age = 0
         self.rebuilds += 1
         self.setup_seconds += time.perf_counter() - t0
 
+    def _set_operators(self, A):
+        """The level matrices of A through the kept prolongators (Galerkin R A P) and
+        the coarsest level's LU."""
+        self._A = [A]
+        for P, R in zip(self._P, self._R):
+            Ac = sp.csr_matrix(R @ (self._A[-1] @ P))
+            Ac.sort_indices()
+            self._A.append(Ac)
+        self._lu = spla.splu(self._A[-1].tocsc())
+
     def _refresh(self, A):
-        """Coarse operators of the current A through the kept prolongators (Galerkin)."""
-        import pyamg
         t0 = time.perf_counter()
-        ml = self._ml
-        ml.levels[0].A = A
-        for fine, coarse in zip(ml.levels[:-1], ml.levels[1:]):
-            coarse.A = sp.csr_matrix(fine.R @ (fine.A @ fine.P))
-        ml.coarse_solver = pyamg.multilevel.coarse_grid_solver("splu")
+        self._set_operators(A)
         self.setup_seconds += time.perf_counter() - t0
+
+    def _vcycle(self, b):
+        """One V-cycle, symmetric Gauss-Seidel before and after the coarse correction
+        (pyamg's default smoothing, driven here without its per-call checks)."""
+        from pyamg.amg_core.relaxation import gauss_seidel
+
+        def smooth(A, x, b):
+            n = A.shape[0]
+            gauss_seidel(A.indptr, A.indices, A.data, x, b, 0, n, 1)
+            gauss_seidel(A.indptr, A.indices, A.data, x, b, n - 1, -1, -1)
+
+        b = np.ravel(b)
+        bs, xs = [b], []
+        for A, R in zip(self._A[:-1], self._R):  # down
+            x = np.zeros_like(bs[-1])
+            smooth(A, x, bs[-1])
+            xs.append(x)
+            bs.append(R @ (bs[-1] - A @ x))
+        e = self._lu.solve(bs[-1])
+        for lvl in range(len(xs) - 1, -1, -1):  # up
+            x = xs[lvl]
+            x += self._P[lvl] @ e
+            smooth(self._A[lvl], x, bs[lvl])
+            e = x
+        return e
 
     def solve(self, A, b, x0=None, step=0):
         bnorm = np.linalg.norm(b)

@@ -71,12 +71,26 @@ def test_kept_prolongators_with_refreshed_coarse_operators():
     s = PressureSolver("amg-cg", tol=1e-10, rebuild_every=20)
     s.solve(A1, b1)
     p = s.solve(A2, b2)
-    assert s.rebuilds == 1 and len(s._ml.levels) >= 2
-    L0, L1 = s._ml.levels[0], s._ml.levels[1]
-    assert abs(L1.A - L0.R @ (A2 @ L0.P)).max() < 1e-12 * abs(L1.A).max()
+    assert s.rebuilds == 1 and len(s._A) >= 2
+    A1c = s._A[1]
+    assert abs(A1c - s._R[0] @ (A2 @ s._P[0])).max() < 1e-12 * abs(A1c).max()
     p_direct = PressureSolver("direct").solve(A2, b2)
     assert np.abs(p - p_direct).max() < 1e-7 * np.abs(p_direct).max()
     fresh = PressureSolver("amg-cg", tol=1e-10)
     fresh.solve(A2, b2)
     print(f"iterations: refreshed {s.last_iterations}, fresh set-up {fresh.last_iterations}")
     assert s.last_iterations <= fresh.last_iterations + 2
+
+
+@pytest.mark.parametrize("amg", ["smoothed-aggregation", "ruge-stuben"])
+def test_lean_v_cycle_is_pyamgs_preconditioner(amg):
+    """The solver drives the V-cycle itself (no per-call checks); it must be the same
+    operator as pyamg's own aspreconditioner."""
+    pyamg = pytest.importorskip("pyamg")
+    A = pyamg.gallery.poisson((60, 60)).tocsr()
+    b = np.random.default_rng(0).normal(size=A.shape[0])
+    s = PressureSolver(amg=amg)
+    s._build(A)
+    ref = s._ml.aspreconditioner(cycle="V") @ b
+    assert len(s._A) >= 2
+    assert np.abs(s._vcycle(b) - ref).max() < 1e-12 * np.abs(ref).max()
