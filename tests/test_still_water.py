@@ -74,9 +74,8 @@ def test_a_drop_above_the_tank_falls_freely():
 
     c = C.load(ROOT / "cases" / "still-water.toml", ["numerics.dx=0.02", "numerics.dt=0.001"])
     sim = Simulation(c)
-    sim.parts.append(np.array([[0.2, 0.28]]), np.zeros((1, 2)), FLUID)
+    i = sim.parts.append(np.array([[0.2, 0.28]]), np.zeros((1, 2)), FLUID)[0]
     sim.n_fluid0 += 1  # declared to the accounting, which the health watch checks every step
-    i = sim.parts.n - 1
     for _ in range(50):
         sim.step()
     assert sim.parts.vel[i, 1] == pytest.approx(-9.81 * 0.05, rel=0.02)
