@@ -121,6 +121,9 @@ class Numerics:
                             "at rest; 'lind': D = A h^2 per step (Lind et al. 2012), stronger, but "
                             "it stirs still water (2% of sqrt(gH) measured at A = 0.1)",
                             choices=("lind", "skillen"))
+    reorder_every: int = F(200, "steps between sorts of the flow's particles by cell (neighbours "
+                           "stay close in memory as the flow shears; each sort costs one AMG "
+                           "set-up); 0 = never", "-", lo=0, hi=10**9)
 
 
 @dataclass(frozen=True)

@@ -208,6 +208,10 @@ class PressureSolver:
         self.rebuilds += 1
         self.setup_seconds += time.perf_counter() - t0
 
+    def invalidate(self):
+        """Forget the hierarchy (the unknowns were renumbered): the next solve sets up."""
+        self._ml = None
+
     def _set_operators(self, A):
         """The level matrices of A through the kept prolongators (Galerkin R A P) and
         the coarsest level's LU."""

@@ -19,7 +19,7 @@ from .boundaries import MirrorBed, Outflow, Piston
 from .geometry import build
 from .kernel import w
 from .neighbours import at_positions, find_neighbours
-from .particles import DUMMY, FLUID, INFLOW_DUMMY, INLET, MIRROR, OUTFLOW
+from .particles import DUMMY, FLUID, INFLOW_DUMMY, INLET, MIRROR, OUTFLOW, PARKED
 from .pressure import DIRICHLET, EXCLUDED, MIRRORED, UNKNOWN, PressureSolver, assemble
 
 
@@ -85,9 +85,42 @@ class Simulation:
                                   f"{self.step_no}, t = {self.t:.4f} s")
         return dt
 
+    def reorder(self):
+        """Sort the slots after the bed and piston by cell of size 2h (x-major, parked
+        slots last): the flow shears and the inflow refills freed slots, so without it
+        neighbours drift apart in memory and every pair loop and sparse product slows
+        (laminar-d010 after 40 s: the AMG set-up took 6x its time at the start). The
+        PPE ordering changes, so the next solve builds a new hierarchy."""
+        P, nb0 = self.parts, self.parts.n_boundary
+        if P.n == nb0:
+            return
+        ghosts = P.kind == MIRROR
+        if ghosts.any():  # remade at the next update
+            P.remove(ghosts)
+        x, y = P.pos[nb0:, 0], P.pos[nb0:, 1]
+        cell = 2.0 * self.h
+        cx = np.floor((x - x.min()) / cell).astype(np.int64)
+        cy = np.floor((y - y.min()) / cell).astype(np.int64)
+        key = cx * (int(cy.max()) + 1) + cy
+        key[P.kind[nb0:] == PARKED] = np.iinfo(np.int64).max
+        order = nb0 + np.argsort(key, kind="stable")
+        for name in ("pos", "vel", "p", "rho", "kind", "pid", "partner"):
+            getattr(P, name)[nb0:] = getattr(P, name)[order]
+        inv = np.arange(P.n)
+        inv[order] = np.arange(nb0, P.n)
+        moved = P.partner >= nb0
+        P.partner[moved] = inv[P.partner[moved]]
+        for a in (self.surface, self.nu_t):
+            if a.size == P.n:
+                a[nb0:] = a[order]
+        self.ppe.invalidate()
+
     def step(self):
         c, P = self.case, self.parts
         pc = c.pressure
+        k = c.numerics.reorder_every
+        if k and self.step_no % k == 0 and self.step_no > 0:
+            self.reorder()
         dt = self.dt = self.time_step()
         m, h, rho0 = self.m, self.h, self.rho0
         mir = self.mirror
