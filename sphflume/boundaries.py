@@ -4,8 +4,9 @@ mirror bed (the paper's Appendix I)."""
 import numpy as np
 from numba import njit, prange
 
-from .case import developed_shape
-from .particles import FLUID, INFLOW_DUMMY, INFLOW_WALL, INLET, OUTFLOW
+from . import operators as op
+from .case import KAPPA, LOG_B, developed_shape
+from .particles import FLUID, INFLOW_DUMMY, INFLOW_WALL, INLET, MIRROR, OUTFLOW
 
 
 def row_means(y, yb, dx, values):
@@ -271,6 +272,9 @@ class MirrorBed:
         self.poly = np.ascontiguousarray(info["poly"], float)
         self.reach = 2.0 * case.h
         self.noslip = case.bed.treatment == "mirror-noslip"
+        self.wall_function = case.bed.wall_function == "log-law"
+        self.nu = case.fluid.nu
+        self.u_star = np.zeros(0)  # friction velocity at each ghost's source (log-law)
         self.idx = np.zeros(0, np.int64)
         self.src = np.zeros(0, np.int64)
         self.normal = np.zeros((0, 2))
@@ -304,3 +308,48 @@ class MirrorBed:
         g = G[self.src].reshape(-1, 2, 2)
         g = -g @ R if self.noslip else R @ g @ R
         G[self.idx] = g.reshape(-1, 4)
+
+
+def log_law_u_star(u, y, nu, iters=30):
+    """Friction velocity u* of the smooth-wall law at distance y for tangential speed u:
+    u/u* = ln(y u*/nu)/kappa + B where y+ = y u*/nu > 11.06 (the log layer), u/u* = y+
+    below (the viscous sublayer, u* = sqrt(nu u / y)). Newton on the log branch from the
+    sublayer value; vectorised."""
+    u = np.abs(np.asarray(u, float))
+    y = np.maximum(np.asarray(y, float), 1e-12)
+    us = np.sqrt(nu * u / y)
+    log_branch = us * y / nu > 11.06
+    v = np.where(log_branch, us, 0.0)
+    for _ in range(iters):
+        v = np.maximum(v, 1e-12)
+        f = v * (np.log(y * v / nu) / KAPPA + LOG_B) - u
+        fp = np.log(y * v / nu) / KAPPA + LOG_B + 1.0 / KAPPA
+        v = v - f / fp
+    return np.where(log_branch, np.maximum(v, 0.0), us)
+
+
+def wall_shear_acceleration(mirror, parts, nb, vol, nu):
+    """Acceleration of the fluid by the bed shear stress of the log-law wall function:
+    a_a = -2 u*_a^2 t_a (n_a . grad gamma_a), t_a the direction of a's tangential
+    velocity, n_a the bed normal, gamma the fluid fraction of a's kernel (its gradient
+    from the ghosts, operators.ghost_gradient). gamma rises from 1/2 on the bed to 1 at
+    2h, so 2 n . grad gamma integrates to one across the layer and sum_a m_a |a_a| =
+    rho u*^2 times the bed length: the stress tau_w = rho u*^2 acts on the wetted bed
+    (Mayrhofer et al. 2015 apply a wall function through the same boundary term)."""
+    acc = np.zeros((parts.n, 2))
+    src = mirror.src
+    fl = parts.kind[src] == FLUID
+    src, nrm, ghost = src[fl], mirror.normal[fl], mirror.idx[fl]
+    if src.size == 0:
+        return acc
+    g = op.ghost_gradient(nb.indptr, nb.j, nb.rx, nb.ry, nb.fij, parts.kind, vol, MIRROR)
+    weight = 2.0 * np.maximum(-(g[src] * nrm).sum(1), 0.0)  # n.grad gamma = -n.ghost gradient
+    u = parts.vel[src]
+    ut = u - (u * nrm).sum(1)[:, None] * nrm
+    speed = np.hypot(ut[:, 0], ut[:, 1])
+    y = 0.5 * np.hypot(*(parts.pos[src] - parts.pos[ghost]).T)
+    us = log_law_u_star(speed, y, nu)
+    mirror.u_star = us
+    t = ut / np.maximum(speed, 1e-12)[:, None]
+    acc[src] = -(us * us * weight)[:, None] * t
+    return acc

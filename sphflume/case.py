@@ -171,6 +171,11 @@ class Bed:
                        "Appendix I: tangential velocity kept, free slip) or 'mirror-noslip' (the "
                        "same ghosts with the velocity reversed: no-slip)",
                        choices=("dummy", "mirror", "mirror-noslip"))
+    wall_function: str = F("none", "bed shear stress over a 'mirror' bed: 'none' (free slip, the "
+                           "paper's Appendix I: no friction) or 'log-law' (tau_w = rho u*^2 with u* "
+                           "from the smooth-wall log law at each near-bed particle's distance and "
+                           "speed, applied through the ghosts' kernel gradient)",
+                           choices=("none", "log-law"))
     wall_velocity: str = F("extrapolated", "velocity the wall particles present to the viscous "
                            "term: 'zero' (the paper) or 'extrapolated' (Adami et al. 2012: no-slip "
                            "on the bed line)", choices=("zero", "extrapolated"))
@@ -486,6 +491,10 @@ def resolve(c):
         raise CaseError("flow.inflow_profile", flow.inflow_profile,
                         "'developed' needs inflow.treatment = 'buffer' (a wall piston moves as "
                         "one block)")
+    if c.bed.wall_function != "none" and c.bed.treatment != "mirror":
+        raise CaseError("bed.wall_function", c.bed.wall_function,
+                        f"needs bed.treatment = 'mirror' (a free-slip mirror bed), not "
+                        f"{c.bed.treatment!r}: the no-slip beds have their own friction")
     if isinstance(num.dt, float) and num.dt < num.dt_min:
         raise CaseError("numerics.dt", num.dt, f"must be >= numerics.dt_min = {num.dt_min:g} s")
     if fl.bed:

@@ -89,8 +89,13 @@ def main(argv=None):
           f"wall {summary['wall_time_s']:.1f} s; results in {out}/ (summary.json, profile.csv, "
           "profile.png, particles.png, particles.pvd)")
     if "profile_l2_error" in summary:
-        print(f"sphflume: profile at x = {summary['profile_section_x_m']:.3f} m: relative L2 error "
-              f"{summary['profile_l2_error']:.4f} against eq. (20)")
+        at = f"sphflume: profile at x = {summary['profile_section_x_m']:.3f} m: relative L2 error"
+        if "fitted_m" in summary:  # turbulent: the power law eq. (21) with m = 6, the log law
+            print(f"{at} {summary['profile_l2_error']:.4f} against eq. (21) with m = 6, "
+                  f"{summary['profile_l2_error_log_law']:.4f} against the log law; "
+                  f"fitted m = {summary['fitted_m']:.1f}")
+        else:
+            print(f"{at} {summary['profile_l2_error']:.4f} against eq. (20)")
     if status == "failed":
         print(f"sphflume: failed: {summary.get('reason')}", file=sys.stderr)
         return 3

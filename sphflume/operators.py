@@ -82,6 +82,26 @@ def kernel_sum(indptr, jj, wij, f):
 
 
 @njit(cache=True, parallel=True)
+def ghost_gradient(indptr, jj, rx, ry, fij, kind, vol, ghost_kind):
+    """sum over the neighbours of kind ghost_kind of V_b grad_a W_ab: the gradient of the
+    kernel-weighted volume the bed's ghosts fill, i.e. -grad(gamma) of the fluid fraction
+    gamma; over a flat bed the sum of V_a |grad gamma_a| is the bed length."""
+    n = indptr.shape[0] - 1
+    out = np.zeros((n, 2))
+    for a in prange(n):
+        gx = 0.0
+        gy = 0.0
+        for k in range(indptr[a], indptr[a + 1]):
+            b = jj[k]
+            if kind[b] == ghost_kind:
+                gx += vol[b] * fij[k] * rx[k]
+                gy += vol[b] * fij[k] * ry[k]
+        out[a, 0] = gx
+        out[a, 1] = gy
+    return out
+
+
+@njit(cache=True, parallel=True)
 def any_neighbour(indptr, jj, mask):
     """True where the particle or one of its neighbours is in mask."""
     n = indptr.shape[0] - 1

@@ -15,7 +15,7 @@ import numpy as np
 
 from . import operators as op
 from . import turbulence
-from .boundaries import MirrorBed, Outflow, Piston
+from .boundaries import MirrorBed, Outflow, Piston, wall_shear_acceleration
 from .geometry import build
 from .kernel import w
 from .neighbours import at_positions, find_neighbours
@@ -173,6 +173,8 @@ class Simulation:
             fill = self._kernel_fill(nb, np.where(vol > 0, m / rho0, 0.0))
             support = np.clip((fill - 0.4) / 0.3, 0.0, 1.0)
             acc[fluid, 1] -= self.gy * support[fluid]
+        if mir is not None and mir.wall_function:
+            acc += wall_shear_acceleration(mir, P, nb, vol, c.fluid.nu)
         ustar = P.vel + dt * acc
         if mir is not None:
             mir.reflect_velocity(ustar)

@@ -44,6 +44,8 @@ def test_overrides():
     ("nosuch.key=1", "nosuch"),
     ("flow.depth", "--set"),
     ("output.section=99", "output.section"),
+    ("bed.wall_function=log-law", "bed.wall_function"),  # needs the free-slip mirror
+    ("numerics.reorder_every=-1", "numerics.reorder_every"),
 ])
 def test_bad_values_name_the_field(override, key):
     with pytest.raises(C.CaseError) as e:

@@ -13,10 +13,11 @@ DX = 0.01
 H = 1.2 * DX
 
 
-class _Case:  # the two fields MirrorBed reads
-    def __init__(self, treatment):
+class _Case:  # the fields MirrorBed reads
+    def __init__(self, treatment, wall_function="none"):
         self.h = H
-        self.bed = type("Bed", (), {"treatment": treatment})()
+        self.bed = type("Bed", (), {"treatment": treatment, "wall_function": wall_function})()
+        self.fluid = type("Fluid", (), {"nu": 1e-6})()
 
 
 def _fluid_over_line(theta, n=24, rows=12):
@@ -141,3 +142,41 @@ def test_ppe_with_mirrors_is_the_symmetric_extension(theta):
     role[bed.idx] = 2
     _, x3 = _ppe(P.pos, role, exact, src, P.partner)
     assert np.abs(x3[:nf][inner] - x2[:nf][inner]).max() > 1e-3 * scale
+
+
+def test_log_law_friction_velocity_solves_both_branches():
+    from sphflume.boundaries import log_law_u_star
+    from sphflume.case import KAPPA, LOG_B
+    nu = 1e-6
+    us = np.array([0.005, 0.02, 0.05, 0.01, 0.002])
+    y = np.array([0.0025, 0.0025, 0.01, 1e-4, 1e-3])
+    yp = y * us / nu  # 12.5, 50, 500, 1.0, 2.0
+    u = np.where(yp > 11.06, us * (np.log(yp) / KAPPA + LOG_B), us * yp)
+    assert np.allclose(log_law_u_star(u, y, nu), us, rtol=1e-10)
+
+
+@pytest.mark.parametrize("theta", [0.0, 0.3])
+def test_wall_function_stress_acts_on_the_bed_length_against_the_flow(theta):
+    """tau_w = rho u*^2 over the bed: the weights 2 n . grad(gamma) from the ghosts sum
+    (times V) to the bed length; the force is tangential, against the flow."""
+    from sphflume.boundaries import log_law_u_star, wall_shear_acceleration
+    pos, poly, t = _fluid_over_line(theta, n=60, rows=8)
+    tang = np.array([np.cos(theta), np.sin(theta)])
+    n = pos.shape[0]
+    U = 0.4
+    P = _particles(pos, np.tile(U * tang, (n, 1)))
+    bed = MirrorBed(dict(poly=poly), _Case("mirror", "log-law"))
+    bed.update(P)
+    nb = find_neighbours(P.pos, H)
+    vol = np.full(P.n, DX * DX)
+    acc = wall_shear_acceleration(bed, P, nb, vol, 1e-6)
+    s = P.pos[:n] @ tang
+    mid = np.abs(s) < 20 * DX  # away from the lattice's ends
+    us = log_law_u_star(np.full(n, U), t, 1e-6)
+    weight = -(acc[:n] @ tang) / us ** 2
+    length = (vol[:n] * weight)[mid].sum()
+    print(f"sum 2 V n.grad(gamma) = {length:.4f} m over {40 * DX:.2f} m of bed")
+    assert length == pytest.approx(40 * DX, rel=0.02)
+    normal = np.array([-np.sin(theta), np.cos(theta)])
+    assert np.abs(acc[:n] @ normal).max() < 1e-12 * np.abs(acc).max()
+    assert (acc[:n] @ tang <= 0).all() and (acc[:n][t > 2 * H] == 0).all()
