@@ -8,7 +8,11 @@ set-up), then, with --profile, where the time goes (cProfile, top functions).
 step) are not counted, their cost is in the wall time.
 
     OPENBLAS_NUM_THREADS=1 python benchmarks/throughput.py [--steps 500] [--dx 0.005 0.0025]
-        [--case laminar-d010 turbulent-d010 mirror-d010]
+        [--case laminar-d010 turbulent-d010 mirror-d010] [--from RUN/checkpoint.npz]
+
+It first prints `machine:` figures (memory bandwidth, single-core speed) measured at that
+moment: this machine's shared cores run 2-3x slower at some hours, and the figures say
+which hour a line was measured in.
 """
 
 import argparse
@@ -30,9 +34,30 @@ from sphflume.solver import Simulation  # noqa: E402
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
 
-def bench(name, dx, steps, warmup, threads, profile, overrides):
+def machine_probe():
+    """Two figures of this machine at this moment, to compare runs across machines and
+    across the shared cores' slow hours: a numpy triad's bandwidth (the particle kernels
+    are bandwidth-bound) and a pure-Python loop (single-core speed)."""
+    import numpy as np
+    a, b = np.random.rand(2_000_000), np.random.rand(2_000_000)
+    t = time.perf_counter()
+    for _ in range(20):
+        c = a * 1.1 + b
+    triad = 20 * 3 * a.nbytes / (time.perf_counter() - t) / 1e9
+    t = time.perf_counter()
+    s = 0
+    for i in range(1_000_000):
+        s += i
+    loop = (time.perf_counter() - t) * 1e3
+    del c
+    print(f"machine: triad_GB_per_s={triad:.1f} python_loop_1e6_ms={loop:.0f}", flush=True)
+
+
+def bench(name, dx, steps, warmup, threads, profile, overrides, start=None):
     c = C.load(os.path.join(ROOT, "cases", f"{name}.toml"), [f"numerics.dx={dx}", *overrides])
     sim = Simulation(c)
+    if start:  # a developed state (a run's checkpoint.npz of the same case and dx)
+        checkpoint.load(start, sim)
     for _ in range(warmup):
         sim.step()
     it0, n0 = sim.ppe.total_iterations, sim.ppe.solves
@@ -85,12 +110,15 @@ def main():
                     help="case names in cases/, e.g. turbulent-d010 mirror-d010")
     ap.add_argument("--profile", action="store_true", help="print where the time goes")
     ap.add_argument("--set", action="append", default=[], help="case override, e.g. numerics.dt=2e-4")
+    ap.add_argument("--from", dest="start", default=None,
+                    help="start from this checkpoint.npz (one case, one dx: a developed flow)")
     a = ap.parse_args()
     numba.set_num_threads(min(a.threads, numba.config.NUMBA_NUM_THREADS))
+    machine_probe()
     with threadpool_limits(1):
         for name in a.case:
             for dx in a.dx:
-                bench(name, dx, a.steps, a.warmup, a.threads, a.profile, a.set)
+                bench(name, dx, a.steps, a.warmup, a.threads, a.profile, a.set, a.start)
 
 
 if __name__ == "__main__":
