@@ -85,7 +85,8 @@ def kernel_sum(indptr, jj, wij, f):
 def ghost_gradient(indptr, jj, rx, ry, fij, kind, vol, ghost_kind):
     """sum over the neighbours of kind ghost_kind of V_b grad_a W_ab: the gradient of the
     kernel-weighted volume the bed's ghosts fill, i.e. -grad(gamma) of the fluid fraction
-    gamma; over a flat bed the sum of V_a |grad gamma_a| is the bed length."""
+    gamma; over a flat bed the sum of V_a |grad gamma_a| is half the bed length (gamma
+    is 1/2 on the bed)."""
     n = indptr.shape[0] - 1
     out = np.zeros((n, 2))
     for a in prange(n):
