@@ -2,7 +2,9 @@
 time-averaged profile, and the summary. Ctrl-C stops cleanly after writing what
 the run has."""
 
+import signal
 import sys
+import threading
 import time
 from pathlib import Path
 
@@ -176,6 +178,18 @@ def run(case, out_dir=None, quiet=False, progress=True, resume=False, force=Fals
         checkpoint.save(out / "checkpoint.npz", sim, st)
 
     wall_before = st["wall_before"]
+    stop_reason = ["Ctrl-C"]
+
+    def on_signal(signum, frame):
+        stop_reason[0] = signal.Signals(signum).name
+        raise KeyboardInterrupt
+
+    # SIGTERM (kill, a batch system's time limit) and SIGINT stop the run as Ctrl-C does,
+    # also when it was started in the background, where the shell ignores SIGINT
+    handlers = {}
+    if threading.current_thread() is threading.main_thread():
+        for sig in (signal.SIGINT, signal.SIGTERM):
+            handlers[sig] = signal.signal(sig, on_signal)
     try:
         while sim.t < case.run.t_end - 1e-12:
             if sim.t + 1e-12 >= st["next_out"]:
@@ -197,10 +211,12 @@ def run(case, out_dir=None, quiet=False, progress=True, resume=False, force=Fals
                                     f"in={a['particles_created']} out={a['particles_deleted']} "
                                     f"lost={a['particles_lost']}", refresh=True)
     except KeyboardInterrupt:
-        status, reason = "interrupted", "Ctrl-C"
+        status, reason = "interrupted", stop_reason[0]
     except Exception as e:  # numerical failure: keep what we have, report it
         status, reason = "failed", f"{type(e).__name__}: {e} (t = {sim.t:.6g} s)"
     finally:
+        for sig, old in handlers.items():
+            signal.signal(sig, old)
         if bar is not None:
             bar.n = min(sim.t, case.run.t_end)
             bar.close()

@@ -92,6 +92,30 @@ def test_resume_of_a_folder_without_checkpoint_is_bad_input(tmp_path):
     assert r.returncode == 2 and "checkpoint" in r.stderr and "Traceback" not in r.stderr
 
 
+@pytest.mark.parametrize("sig", [signal.SIGTERM, signal.SIGINT])
+def test_a_signalled_run_stops_cleanly_and_resumes(reference, tmp_path, sig):
+    """kill (SIGTERM) or kill -INT, also for a run started in the background (where the
+    shell ignores SIGINT): status 'interrupted', exit 130, outputs written, resumable to the
+    uninterrupted run's state."""
+    d = tmp_path / "signalled"
+    p = subprocess.Popen([sys.executable, "-m", "sphflume.cli", "run", *CASE, "--out", str(d)],
+                         env=ENV, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+                         preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_IGN))
+    t0 = time.time()
+    while _ckpt_time(d) <= 0.0 and p.poll() is None and time.time() - t0 < 300:
+        time.sleep(0.2)
+    p.send_signal(sig)
+    assert p.wait(timeout=120) == 130
+    s = json.loads((d / "summary.json").read_text())
+    assert s["status"] == "interrupted" and s["reason"] == signal.Signals(sig).name
+    assert s["t_end_s"] < 3.0
+    _all_readable(d)
+    r = _cli("resume", str(d))
+    assert r.returncode == 0, r.stderr
+    s = json.loads((d / "summary.json").read_text())
+    assert s["status"] == "finished" and s["state_digest"] == reference["state_digest"]
+
+
 def test_an_unstable_run_stops_with_exit_3_and_a_good_checkpoint(tmp_path):
     d = tmp_path / "unstable"
     r = _cli("run", *CASE, "--set", "numerics.dt=0.05", "--set", "run.t_end=5.0", "--set",
