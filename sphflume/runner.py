@@ -179,10 +179,13 @@ def run(case, out_dir=None, quiet=False, progress=True, resume=False, force=Fals
 
     wall_before = st["wall_before"]
     stop_reason = ["Ctrl-C"]
+    stop = [False]
 
     def on_signal(signum, frame):
+        # only a flag: an exception raised from a handler can land inside a numba or
+        # scipy call and come out as a SystemError; the loop stops after the step
         stop_reason[0] = signal.Signals(signum).name
-        raise KeyboardInterrupt
+        stop[0] = True
 
     # SIGTERM (kill, a batch system's time limit) and SIGINT stop the run as Ctrl-C does,
     # also when it was started in the background, where the shell ignores SIGINT
@@ -192,6 +195,8 @@ def run(case, out_dir=None, quiet=False, progress=True, resume=False, force=Fals
             handlers[sig] = signal.signal(sig, on_signal)
     try:
         while sim.t < case.run.t_end - 1e-12:
+            if stop[0]:
+                raise KeyboardInterrupt
             if sim.t + 1e-12 >= st["next_out"]:
                 if case.output.vtu:
                     snapshot()
