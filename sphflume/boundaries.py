@@ -273,8 +273,6 @@ class MirrorBed:
         self.reach = 2.0 * case.h
         self.noslip = case.bed.treatment == "mirror-noslip"
         self.wall_function = case.bed.wall_function == "log-law"
-        self.nu = case.fluid.nu
-        self.u_star = np.zeros(0)  # friction velocity at each ghost's source (log-law)
         self.idx = np.zeros(0, np.int64)
         self.src = np.zeros(0, np.int64)
         self.normal = np.zeros((0, 2))
@@ -332,7 +330,7 @@ def wall_shear_acceleration(mirror, parts, nb, vol, nu):
     """Acceleration of the fluid by the bed shear stress of the log-law wall function:
     a_a = -2 u*_a^2 t_a (n_a . grad gamma_a), t_a the direction of a's tangential
     velocity, n_a the bed normal, gamma the fluid fraction of a's kernel (its gradient
-    from the ghosts, operators.ghost_gradient). gamma rises from 1/2 on the bed to 1 at
+    from the ghosts, operators.kernel_gradient_sum). gamma rises from 1/2 on the bed to 1 at
     2h, so 2 n . grad gamma integrates to one across the layer and sum_a m_a |a_a| =
     rho u*^2 times the bed length: the stress tau_w = rho u*^2 acts on the wetted bed
     (Mayrhofer et al. 2015 apply a wall function through the same boundary term)."""
@@ -342,14 +340,14 @@ def wall_shear_acceleration(mirror, parts, nb, vol, nu):
     src, nrm, ghost = src[fl], mirror.normal[fl], mirror.idx[fl]
     if src.size == 0:
         return acc
-    g = op.ghost_gradient(nb.indptr, nb.j, nb.rx, nb.ry, nb.fij, parts.kind, vol, MIRROR)
+    g = op.kernel_gradient_sum(nb.indptr, nb.j, nb.rx, nb.ry, nb.fij,
+                               np.where(parts.kind == MIRROR, vol, 0.0))
     weight = 2.0 * np.maximum(-(g[src] * nrm).sum(1), 0.0)  # n.grad gamma = -n.ghost gradient
     u = parts.vel[src]
     ut = u - (u * nrm).sum(1)[:, None] * nrm
     speed = np.hypot(ut[:, 0], ut[:, 1])
     y = 0.5 * np.hypot(*(parts.pos[src] - parts.pos[ghost]).T)
     us = log_law_u_star(speed, y, nu)
-    mirror.u_star = us
     t = ut / np.maximum(speed, 1e-12)[:, None]
     acc[src] = -(us * us * weight)[:, None] * t
     return acc

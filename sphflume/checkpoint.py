@@ -18,8 +18,9 @@ import numpy as np
 import scipy.sparse as sp
 
 from . import output
+from .particles import Particles
 
-ARRAYS = ("pos", "vel", "p", "rho", "kind", "pid", "partner")
+ARRAYS = Particles.ARRAYS
 FORMAT = 1
 
 

@@ -82,21 +82,20 @@ def kernel_sum(indptr, jj, wij, f):
 
 
 @njit(cache=True, parallel=True)
-def ghost_gradient(indptr, jj, rx, ry, fij, kind, vol, ghost_kind):
-    """sum over the neighbours of kind ghost_kind of V_b grad_a W_ab: the gradient of the
-    kernel-weighted volume the bed's ghosts fill, i.e. -grad(gamma) of the fluid fraction
-    gamma; over a flat bed the sum of V_a |grad gamma_a| is half the bed length (gamma
-    is 1/2 on the bed)."""
+def kernel_gradient_sum(indptr, jj, rx, ry, fij, f):
+    """sum_b f_b grad_a W_ab over each particle's neighbours (kernel_sum's gradient twin).
+    With f = V on a mirror bed's ghosts, 0 elsewhere, it is -grad(gamma) of the fluid
+    fraction gamma; over a flat bed sum_a V_a |grad gamma_a| is half the bed length
+    (gamma is 1/2 on the bed)."""
     n = indptr.shape[0] - 1
     out = np.zeros((n, 2))
     for a in prange(n):
         gx = 0.0
         gy = 0.0
         for k in range(indptr[a], indptr[a + 1]):
-            b = jj[k]
-            if kind[b] == ghost_kind:
-                gx += vol[b] * fij[k] * rx[k]
-                gy += vol[b] * fij[k] * ry[k]
+            c = f[jj[k]] * fij[k]
+            gx += c * rx[k]
+            gy += c * ry[k]
         out[a, 0] = gx
         out[a, 1] = gy
     return out

@@ -46,6 +46,7 @@ class Particles:
     _spot: int = 0
 
     GROW_MIN = 256  # fewest slots added when the arrays grow
+    ARRAYS = ("pos", "vel", "p", "rho", "kind", "pid", "partner")  # one entry per slot
 
     @property
     def n(self):

@@ -198,6 +198,8 @@ class PressureSolver:
                                                              max_coarse=500, coarse_solver="splu")
         finally:
             np.random.set_state(state)
+        from pyamg.amg_core.relaxation import gauss_seidel
+        self._gauss_seidel = gauss_seidel
         lv = self._ml.levels
         self._P = [sp.csr_matrix(lvl.P) for lvl in lv[:-1]]
         self._R = [sp.csr_matrix(lvl.R) for lvl in lv[:-1]]
@@ -230,7 +232,7 @@ class PressureSolver:
     def _vcycle(self, b):
         """One V-cycle, symmetric Gauss-Seidel before and after the coarse correction
         (pyamg's default smoothing, driven here without its per-call checks)."""
-        from pyamg.amg_core.relaxation import gauss_seidel
+        gauss_seidel = self._gauss_seidel
 
         def smooth(A, x, b):
             n = A.shape[0]

@@ -178,14 +178,12 @@ def run(case, out_dir=None, quiet=False, progress=True, resume=False, force=Fals
         checkpoint.save(out / "checkpoint.npz", sim, st)
 
     wall_before = st["wall_before"]
-    stop_reason = ["Ctrl-C"]
-    stop = [False]
+    stop = [None]  # the name of the signal that asked the run to stop
 
     def on_signal(signum, frame):
         # only a flag: an exception raised from a handler can land inside a numba or
         # scipy call and come out as a SystemError; the loop stops after the step
-        stop_reason[0] = signal.Signals(signum).name
-        stop[0] = True
+        stop[0] = signal.Signals(signum).name
 
     # SIGTERM (kill, a batch system's time limit) and SIGINT stop the run as Ctrl-C does,
     # also when it was started in the background, where the shell ignores SIGINT
@@ -216,7 +214,7 @@ def run(case, out_dir=None, quiet=False, progress=True, resume=False, force=Fals
                                     f"in={a['particles_created']} out={a['particles_deleted']} "
                                     f"lost={a['particles_lost']}", refresh=True)
     except KeyboardInterrupt:
-        status, reason = "interrupted", stop_reason[0]
+        status, reason = "interrupted", stop[0] or "Ctrl-C"
     except Exception as e:  # numerical failure: keep what we have, report it
         status, reason = "failed", f"{type(e).__name__}: {e} (t = {sim.t:.6g} s)"
     finally:

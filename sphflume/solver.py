@@ -104,7 +104,7 @@ class Simulation:
         key = cx * (int(cy.max()) + 1) + cy
         key[P.kind[nb0:] == PARKED] = np.iinfo(np.int64).max
         order = nb0 + np.argsort(key, kind="stable")
-        for name in ("pos", "vel", "p", "rho", "kind", "pid", "partner"):
+        for name in P.ARRAYS:
             getattr(P, name)[nb0:] = getattr(P, name)[order]
         inv = np.arange(P.n)
         inv[order] = np.arange(nb0, P.n)
