@@ -117,6 +117,13 @@ class Numerics:
                               "velocity (v minus its kernel mean) within a kernel of the free "
                               "surface: a numerical damping of particle-scale surface waves, which "
                               "eq. (19) does not damp (README); 0 = off", "1/s", lo=0.0, hi=1000.0)
+    surface_filter_components: str = F("auto", "velocity components the surface filter relaxes: "
+                                       "'vertical' (v only), 'both' (also u, towards its "
+                                       "linearly corrected kernel mean, so a sheared u is kept: "
+                                       "needed at nu0 = 1e-6, where single surface particles "
+                                       "shot to 3-6 m/s in a 0.6 m/s flow), or 'auto' ('both' "
+                                       "with a turbulence model, else 'vertical')",
+                                       choices=("auto", "vertical", "both"))
     shifting_model: str = F("skillen", "'skillen': D = A h |u| dt (Skillen et al. 2013), vanishes "
                             "at rest; 'lind': D = A h^2 per step (Lind et al. 2012), stronger, but "
                             "it stirs still water (2% of sqrt(gH) measured at A = 0.1)",
@@ -495,6 +502,9 @@ def resolve(c):
         raise CaseError("bed.wall_function", c.bed.wall_function,
                         f"needs bed.treatment = 'mirror' (a free-slip mirror bed), not "
                         f"{c.bed.treatment!r}: the no-slip beds have their own friction")
+    comps = num.surface_filter_components
+    if comps == "auto":
+        comps = "both" if c.turbulent else "vertical"
     if isinstance(num.dt, float) and num.dt < num.dt_min:
         raise CaseError("numerics.dt", num.dt, f"must be >= numerics.dt_min = {num.dt_min:g} s")
     if fl.bed:
@@ -507,6 +517,7 @@ def resolve(c):
         flow=dataclasses.replace(flow, feed_velocity=float(u)),
         output=dataclasses.replace(c.output, section=float(section), average_window=float(window)),
         outflow=dataclasses.replace(c.outflow, buffer=float(buffer)),
+        numerics=dataclasses.replace(num, surface_filter_components=comps),
     )
 
 

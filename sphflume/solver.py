@@ -253,14 +253,20 @@ class Simulation:
             adv = 0.5 * (P.vel + unew) + dv
         moving = fluid | (kind == OUTFLOW)
         newpos = P.pos + np.where(moving[:, None], dt * np.where(fluid[:, None], adv, P.vel), 0.0)
+        G = None
         if c.numerics.shifting > 0:
             G = op.velocity_gradient(*args, nb.fij, vol, L, unew)
             newpos += ds
             unew[:, 0] += G[:, 0] * ds[:, 0] + G[:, 1] * ds[:, 1]
             unew[:, 1] += G[:, 2] * ds[:, 0] + G[:, 3] * ds[:, 1]
         if c.numerics.surface_filter > 0:
+            if c.numerics.surface_filter_components == "both":
+                if G is None:
+                    G = op.velocity_gradient(*args, nb.fij, vol, L, unew)
+            else:
+                G = None
             self._filter_surface_v(nb, unew, fluid & self._near_surface(nb, surf & fluid),
-                                   vol, min(1.0, c.numerics.surface_filter * dt))
+                                   vol, min(1.0, c.numerics.surface_filter * dt), G)
         if self.piston is not None and c.inflow.damping_length > 0:
             s = 1.0 - P.pos[:, 0] / c.inflow.damping_length
             sponge = fluid & (s > 0)
@@ -367,16 +373,27 @@ class Simulation:
         g = np.sqrt((n ** 2).sum(1))
         return np.where(g[:, None] > 1e-12, n / np.maximum(g, 1e-300)[:, None], 0.0)
 
-    def _filter_surface_v(self, nb, vel, sel, vol, beta):
+    def _filter_surface_v(self, nb, vel, sel, vol, beta, grad=None):
         """v <- v + beta (<v> - v) at `sel`, <v> the Shepard kernel mean of v over the
         flowing particles: removes the particle-scale part of v only (a smooth v, as in
-        the developing zone, is its own kernel mean to O(h^2))."""
+        the developing zone, is its own kernel mean to O(h^2)). With `grad` (the
+        velocity gradient, (N, 4)) also u <- u + beta (<u> - u - grad u . (<r> - r)):
+        the linear correction keeps a sheared u below the truncated kernel of the
+        surface, where the plain mean is biased by h du/dy."""
         k = self.parts.kind
         fw = np.where((k == FLUID) | (k == OUTFLOW) | (k == INLET), vol, 0.0)
-        den = self._kernel_fill(nb, fw)
-        num = _kernel_sum(nb, fw * vel[:, 1])[:, 0] + fw * w(0.0, self.h) * vel[:, 1]
-        vbar = num / np.maximum(den, 1e-300)
-        vel[sel, 1] += beta * (vbar[sel] - vel[sel, 1])
+        den = np.maximum(self._kernel_fill(nb, fw), 1e-300)
+        if grad is None:
+            num = _kernel_sum(nb, fw * vel[:, 1])[:, 0] + fw * w(0.0, self.h) * vel[:, 1]
+            vel[sel, 1] += beta * (num[sel] / den[sel] - vel[sel, 1])
+            return
+        P = self.parts
+        # sums of f_b - f_a (the self term adds nothing to a difference)
+        s = _kernel_sum(nb, fw, fw * vel[:, 0], fw * vel[:, 1], fw * P.pos[:, 0], fw * P.pos[:, 1])
+        d = (s[:, 1:] - s[:, :1] * np.column_stack([vel, P.pos])) / den[:, None]
+        du = d[:, 0] - grad[:, 0] * d[:, 2] - grad[:, 1] * d[:, 3]
+        vel[sel, 0] += beta * du[sel]
+        vel[sel, 1] += beta * d[sel, 1]
 
     @staticmethod
     def _near_surface(nb, surf):

@@ -154,3 +154,41 @@ def test_surface_filter_damps_the_particle_scale_and_keeps_a_smooth_v():
     sim._filter_surface_v(nb, vel, near, vol, 1.0)
     assert np.abs(vel[mid, 1] - smooth[mid]).max() < 1e-9  # Shepard mean of a linear field in x
     assert near.sum() > 0 and np.count_nonzero(mid) > 20
+
+
+def test_surface_filter_of_u_keeps_a_shear_and_damps_the_particle_scale():
+    """surface_filter_components = 'both': u <- u + beta (<u> - u - grad u . (<r> - r))
+    near the surface. Below the truncated kernel the plain mean of a sheared u is biased
+    by ~h du/dy (measured below); the linear correction keeps the shear to round-off,
+    and a 3 dx wave in u is damped (measured: 0.48 of it is left by one full relaxation,
+    against 0.35 for the v filter: the corrected gradient sees part of the wave)."""
+    from types import SimpleNamespace
+    from sphflume import operators as op
+    dx = 0.01
+    cl = Cloud(30, dx)
+    pos, nb, vol, divr = cl.pos, cl.nb, cl.vol, cl.divr
+    n = len(pos)
+    sim = Simulation.__new__(Simulation)
+    sim.h = 1.2 * dx
+    sim.parts = SimpleNamespace(kind=np.zeros(n, np.int8), pos=pos)
+    x, y = pos[:, 0], pos[:, 1]
+    near = sim._near_surface(nb, divr < 1.5) & (y > 0.2)
+    mid = near & (x > 0.08) & (x < 0.22)
+
+    def filtered(u):
+        vel = np.column_stack([u, np.zeros(n)])
+        G = op.velocity_gradient(*cl.args, nb.fij, vol, cl.L, vel)
+        sim._filter_surface_v(nb, vel, near, vol, 1.0, G)
+        return vel
+
+    shear = 0.5 + 2.0 * (y - 0.15) + 0.3 * (x - 0.15)
+    vel = filtered(shear)
+    assert np.abs(vel[mid, 0] - shear[mid]).max() < 1e-9
+    assert np.abs(vel[mid, 1]).max() < 1e-12
+    # what the correction removes: the plain Shepard mean's bias at the top row
+    plain = np.column_stack([np.zeros(n), shear])
+    sim._filter_surface_v(nb, plain, near, vol, 1.0)
+    assert np.abs(plain[mid, 1] - shear[mid]).max() > 0.1 * 2.0 * dx
+    wave = 0.01 * np.cos(2 * np.pi * x / (3 * dx))
+    vel = filtered(0.5 + wave)
+    assert np.abs(vel[mid, 0] - 0.5).max() < 0.55 * 0.01
