@@ -29,7 +29,8 @@ def _near_bed_u(*over):
 def runs():
     return {k: _near_bed_u(*v) for k, v in {
         "sps": ["turbulence.model=sps"], "none": ["turbulence.model=none"],
-        "mirror": ["bed.treatment=mirror"]}.items()}
+        "mirror": ["bed.treatment=mirror"],
+        "wall-function": ["bed.treatment=mirror", "bed.wall_function=log-law"]}.items()}
 
 
 def test_sps_adds_the_bed_drag(runs):
@@ -49,3 +50,14 @@ def test_free_slip_mirror_bed_has_no_drag(runs):
     assert u_mirror > U_FEED - 0.002
     assert u_mirror - u_sps > 0.006
     assert sim.mirror is not None and sim.mirror.idx.size > 0
+
+
+def test_wall_function_brakes_the_mirror_bed(runs):
+    """bed.wall_function = 'log-law' puts the smooth-wall stress rho u*^2 on the free-slip
+    mirror bed: the first row slows from the feed velocity (measured: 0.543 m/s free slip,
+    0.512 m/s with the wall function after 0.5 s), which a switched-off wall function
+    or a lost sign cannot give."""
+    u_wf, sim = runs["wall-function"]
+    u_mirror, _ = runs["mirror"]
+    assert u_mirror - u_wf > 0.01
+    assert sim.mirror.wall_function
