@@ -1,5 +1,5 @@
 """Command line: `sphflume run CASE [--set K=V]... [--out DIR] [--force] [--restart-from CKPT]`,
-`sphflume resume DIR`, `sphflume check CASE`, `sphflume fields`.
+`sphflume resume DIR`, `sphflume check CASE`, `sphflume fields`, `sphflume windows DIR`.
 
 Exit codes: 0 finished, 2 bad input, 3 numerical failure, 130 interrupted.
 """
@@ -38,11 +38,17 @@ def main(argv=None):
     c.add_argument("case")
     c.add_argument("--set", action="append", default=[], metavar="KEY=VALUE")
     sub.add_parser("fields", help="print the table of every case field")
+    wn = sub.add_parser("windows", help="a run's section profile averaged over time windows "
+                        "(from its snapshots), against the references: is it steady?")
+    wn.add_argument("dir", help="the run's output folder")
+    wn.add_argument("--window", type=float, default=5.0, help="window length in s (default 5)")
     args = ap.parse_args(argv)
 
     if args.cmd == "fields":
         print(field_table())
         return 0
+    if args.cmd == "windows":
+        return _windows(args.dir, args.window)
     if args.cmd == "resume":
         from pathlib import Path
         d = Path(args.dir)
@@ -101,6 +107,35 @@ def main(argv=None):
         return 3
     if status == "interrupted":
         return 130
+    return 0
+
+
+def _windows(run_dir, window):
+    from pathlib import Path
+    d = Path(run_dir)
+    if not (d / "case.toml").is_file() or not (d / "snapshots").is_dir():
+        print(f"sphflume: bad input: windows = {run_dir!r}: not a run folder (needs case.toml "
+              "and snapshots/)", file=sys.stderr)
+        return 2
+    from .runner import window_profiles
+    try:
+        rows = window_profiles(d, window)
+    except (CaseError, ValueError) as e:
+        print(f"sphflume: bad input: {e}", file=sys.stderr)
+        return 2
+    if not rows:
+        print(f"sphflume: {d}/ holds no snapshots after t = 0")
+        return 0
+    for r in rows:
+        line = f"t = {r['t0']:g}-{r['t1']:g} s ({r['samples']} snapshots):"
+        if "l2" in r:
+            line += f" L2 {100 * r['l2']:.2f}%, max {100 * r['max_error']:.2f}%;"
+        line += (f" first row {r['u_first']:.4f} (ref {r['u_first_ref']:.4f}), top"
+                 f" {r['u_top']:.4f} (ref {r['u_top_ref']:.4f}) m/s")
+        if "fitted_m" in r:
+            line += f"; fitted m {r['fitted_m']:.2f}, L2 log law {100 * r['l2_log_law']:.2f}%"
+        print(line)
+    print(f"sphflume: written {d}/profile_windows.csv")
     return 0
 
 

@@ -327,3 +327,55 @@ def _finish(case, sim, sampler, out, wall, particle_steps):
                                  {"p": pm, "p_ref": p_ref})
     output.plot_particles(out / "particles.png", P, f"{case.case.name}, t = {sim.t:.2f} s")
     return s
+
+
+def window_profiles(run_dir, window):
+    """The section profile averaged over consecutive time windows of `window` seconds,
+    from a run's snapshots (the runner's MLS interpolation at the same points), each
+    against the case's references: how a user judges that a run has become steady.
+    Returns the rows (dicts) and writes them to RUN/profile_windows.csv."""
+    from .case import load
+    from .geometry import build
+    d = Path(run_dir)
+    case = load(d / "case.toml")
+    if case.flume.type != "channel":
+        raise ValueError(f"{d}: a {case.flume.type} has no channel profile")
+    if not window > 0:
+        raise ValueError(f"--window = {window!r}: must be > 0 s")
+    _, info = build(case)
+    sampler = ProfileSampler(case, info)
+    y, depth = sampler.y, info["depth"]
+    m = case.fluid.rho0 * case.numerics.dx ** 2
+    bins = {}
+    for f in sorted((d / "snapshots").glob("step_*.npz")):
+        with np.load(f) as s:
+            t = float(s["t"])
+            sel = (s["kind"] == FLUID) | (s["kind"] == OUTFLOW)
+            pos, vel, rho = s["pos"][sel], s["vel"][sel], s["rho"][sel]
+        if t <= 0:
+            continue  # the start state is no sample of the flow
+        u = analysis.interpolate(pos, m / rho, vel, sampler.points, case.h, "mls")[:, 0]
+        k = int(np.floor((t - 1e-9) / window))
+        acc = bins.setdefault(k, [np.zeros(y.size), 0])
+        acc[0] += u
+        acc[1] += 1
+    rows = []
+    for k in sorted(bins):
+        u = bins[k][0] / bins[k][1]
+        ref = reference_profile(case, y, depth, u)
+        row = dict(t0=k * window, t1=(k + 1) * window, samples=bins[k][1])
+        if case.u_max > 0:
+            l2, linf = analysis.profile_errors(u, ref)
+            row.update(l2=l2, max_error=linf)
+        row.update(u_first=float(u[0]), u_first_ref=float(ref[0]), u_top=float(u[-1]),
+                   u_top_ref=float(ref[-1]))
+        if case.turbulent and case.u_max > 0:
+            row["fitted_m"] = analysis.fit_power_law(y, u, depth)[0]
+            u_log = analysis.log_law_profile(y, case.u_star, case.fluid.nu, KAPPA, LOG_B)
+            row["l2_log_law"] = analysis.profile_errors(u, u_log)[0]
+        rows.append(row)
+    if rows:
+        keys = list(rows[0])
+        output.write_text(d / "profile_windows.csv", ",".join(keys) + "\n" + "".join(
+            ",".join(f"{r[k]:.6g}" for k in keys) + "\n" for r in rows))
+    return rows

@@ -52,3 +52,20 @@ def test_flume_writes_a_paraview_series(flume):
     m = meshio.read(out / files[-1])
     assert {"velocity", "pressure", "density", "kind"} <= set(m.point_data)
     assert (out / "profile.png").stat().st_size > 1000
+
+
+def test_windows_judge_the_development(flume, capsys):
+    """`sphflume windows DIR`: the section profile of each time window from the
+    snapshots (t = 1, 2, 3, 4 s here): the flume develops, so each window's error against
+    eq. (20) falls (measured 1 s windows: L2 25.7%, 19.9%, 16.4%, 13.4%); bad input exits 2."""
+    from sphflume.cli import main
+    s, out, c = flume
+    assert main(["windows", str(out), "--window", "1"]) == 0
+    rows = np.genfromtxt(out / "profile_windows.csv", delimiter=",", names=True)
+    assert list(rows["samples"]) == [1, 1, 1, 1]
+    assert list(rows["t1"]) == [1, 2, 3, 4]
+    assert np.all(np.diff(rows["l2"]) < 0), rows["l2"]
+    assert rows["u_first"][-1] < rows["u_first"][0]  # the bed slows the first row
+    assert "L2" in capsys.readouterr().out
+    assert main(["windows", str(out), "--window", "0"]) == 2
+    assert main(["windows", str(out / "nothing")]) == 2
