@@ -140,6 +140,9 @@ class Pressure:
     maxiter: int = F(500, "largest number of CG iterations", "-", lo=1, hi=100000)
     rebuild_every: int = F(20, "steps between full AMG set-ups (the coarse operators are "
                            "recomputed from the current matrix in between)", "-", lo=1, hi=100000)
+    refresh_every: int = F(0, "steps between recomputations of the coarse AMG operators from the "
+                           "current matrix (R A P and the coarse LU) between full set-ups; 0 = "
+                           "never (measured: no fewer iterations, README)", "-", lo=0, hi=100000)
     amg: str = F("smoothed-aggregation", "AMG preconditioner of 'amg-cg' (pyamg): "
                  "'smoothed-aggregation' or 'ruge-stuben' (classical AMG)",
                  choices=("smoothed-aggregation", "ruge-stuben"))

@@ -50,6 +50,11 @@ def save(path, sim, runner_state):
     A = sim.ppe._A_build
     if A is not None:
         arrays.update(ppe_data=A.data, ppe_indices=A.indices, ppe_indptr=A.indptr)
+        Ac = sim.ppe._A_coarse
+        if Ac is not None and sim.ppe.refresh_every:
+            # the coarse operators of a step between refreshes are those of this matrix
+            arrays.update(ppe_coarse_data=Ac.data, ppe_coarse_indices=Ac.indices,
+                          ppe_coarse_indptr=Ac.indptr)
 
     def w(p):
         buf = io.BytesIO()
@@ -75,6 +80,11 @@ def load(path, sim):
             n = z["ppe_indptr"].size - 1
             A_build = sp.csr_matrix((z["ppe_data"], z["ppe_indices"], z["ppe_indptr"]),
                                     shape=(n, n))
+        A_coarse = None
+        if "ppe_coarse_data" in z:
+            n = z["ppe_coarse_indptr"].size - 1
+            A_coarse = sp.csr_matrix((z["ppe_coarse_data"], z["ppe_coarse_indices"],
+                                      z["ppe_coarse_indptr"]), shape=(n, n))
     s = meta["sim"]
     sim.t, sim.step_no, sim.dt, sim.acc_max = s["t"], s["step_no"], s["dt"], s["acc_max"]
     sim.n_fluid0, sim.lost = s["n_fluid0"], s["lost"]
@@ -85,6 +95,8 @@ def load(path, sim):
     ppe._ml = None
     if A_build is not None:
         ppe._build(A_build)
+        if A_coarse is not None and A_coarse.shape == A_build.shape:
+            ppe._set_operators(A_coarse)
     ppe.last_iterations, ppe.last_residual = q["last_iterations"], q["last_residual"]
     ppe.total_iterations, ppe.solves, ppe.rebuilds = (q["total_iterations"], q["solves"],
                                                       q["rebuilds"])

@@ -150,20 +150,25 @@ class PressureSolver:
     "smoothed-aggregation" or "ruge-stuben"), warm-started from the last pressure. The
     full set-up (strength, aggregation, prolongators) runs every `rebuild_every` steps,
     when the system size changes, or when the iterations grow past 1.5x (+2) those after
-    the last set-up; in the steps between, the prolongators are kept and only the coarse
-    operators are recomputed from the current matrix (Galerkin products R A P, a fresh
-    coarse LU), which is a quarter of the set-up's cost and keeps the V-cycle matched to
-    the matrix it preconditions. method "direct": sparse LU (small problems).
+    the last set-up; in the steps between, the whole hierarchy is kept and only the
+    smoother sees the current matrix. With `refresh_every` = k > 0 the coarse operators
+    are also recomputed from the current matrix every k steps (Galerkin products R A P,
+    a fresh coarse LU; a quarter of a set-up): measured on laminar-d010 (dx = 0.005,
+    steps 30-330 from the plug) it did not lower the iterations (10.8 with a refresh
+    every step, 10.3 without at dt = 2e-3; 5.05 and 5.06 at 2e-4) and cost 9 ms a step,
+    so it is off (0) by default. method "direct": sparse LU (small problems).
     """
 
     def __init__(self, method="amg-cg", tol=1e-6, maxiter=500, rebuild_every=50,
-                 amg="smoothed-aggregation"):
+                 amg="smoothed-aggregation", refresh_every=0):
         if method not in ("amg-cg", "direct"):
             raise ValueError(f"unknown PPE solver {method!r}")
         if amg not in ("smoothed-aggregation", "ruge-stuben"):
             raise ValueError(f"unknown AMG method {amg!r}")
         self.amg = amg
         self.method, self.tol, self.maxiter, self.rebuild_every = method, tol, maxiter, rebuild_every
+        self.refresh_every = refresh_every
+        self._A_coarse = None  # the matrix the coarse operators were computed from
         self._ml = None
         self._M = None
         self._A_build = None  # the matrix of the last full set-up (kept for a resume)
@@ -218,6 +223,7 @@ class PressureSolver:
         """The level matrices of A through the kept prolongators (Galerkin R A P) and
         the coarsest level's LU."""
         self._A = [A]
+        self._A_coarse = A
         for P, R in zip(self._P, self._R):
             Ac = sp.csr_matrix(R @ (self._A[-1] @ P))
             Ac.sort_indices()
@@ -271,8 +277,12 @@ class PressureSolver:
             if stale or (self._iters_at_build and self.last_iterations > 1.5 * self._iters_at_build + 2):
                 self._build(A)
                 stale = True
-            else:
+            elif self.refresh_every and self._age % self.refresh_every == 0:
                 self._refresh(A)
+            else:
+                # the smoother always sees the current matrix; the coarse levels keep
+                # those of the last refresh (still a symmetric preconditioner)
+                self._A[0] = A
             self._age += 1
             its = 0
 

@@ -45,7 +45,8 @@ class Simulation:
         self.dt = None
         self.acc_max = math.hypot(self.gx, self.gy)
         pc = case.pressure
-        self.ppe = PressureSolver(pc.solver, pc.tol, pc.maxiter, pc.rebuild_every, pc.amg)
+        self.ppe = PressureSolver(pc.solver, pc.tol, pc.maxiter, pc.rebuild_every, pc.amg,
+                                  pc.refresh_every)
         channel = case.flume.type == "channel"
         self.piston = Piston(self.info, case) if channel else None
         self.outflow = Outflow(self.info, case) if channel else None

@@ -54,10 +54,13 @@ def test_non_convergence_raises_a_named_error():
         PressureSolver("amg-cg", tol=1e-12, maxiter=1).solve(A, b, step=17)
 
 
-def test_kept_prolongators_with_refreshed_coarse_operators():
-    """Between full AMG set-ups the coarse operators are recomputed from the current
-    matrix (R A P): the solution is the new system's, in as few iterations as a fresh
-    set-up needs (+2)."""
+@pytest.mark.parametrize("refresh_every", [1, 0])
+def test_kept_prolongators_with_refreshed_coarse_operators(refresh_every):
+    """Between full AMG set-ups the hierarchy is kept; with pressure.refresh_every = 1
+    its coarse operators are recomputed from the current matrix (R A P), with 0 (the
+    default) they stay those of the set-up and only the smoother sees the new matrix.
+    Either way the solution is the new system's, in as few iterations as a fresh set-up
+    needs (+2)."""
     c = Cloud(n=40)
     n = len(c.pos)
     rng = np.random.default_rng(1)
@@ -68,12 +71,13 @@ def test_kept_prolongators_with_refreshed_coarse_operators():
     rho2 = c.rho0 * (1.0 + 0.05 * rng.uniform(-1, 1, n))
     A1, b1 = assemble(c.nb, c.m, np.full(n, c.rho0), c.h, role1, np.zeros(n), rng.normal(size=n))
     A2, b2 = assemble(c.nb, c.m, rho2, c.h, role2, np.zeros(n), rng.normal(size=n))
-    s = PressureSolver("amg-cg", tol=1e-10, rebuild_every=20)
+    s = PressureSolver("amg-cg", tol=1e-10, rebuild_every=20, refresh_every=refresh_every)
     s.solve(A1, b1)
     p = s.solve(A2, b2)
-    assert s.rebuilds == 1 and len(s._A) >= 2
+    assert s.rebuilds == 1 and len(s._A) >= 2 and s._A[0] is A2
     A1c = s._A[1]
-    assert abs(A1c - s._R[0] @ (A2 @ s._P[0])).max() < 1e-12 * abs(A1c).max()
+    A_coarse = A2 if refresh_every else A1
+    assert abs(A1c - s._R[0] @ (A_coarse @ s._P[0])).max() < 1e-12 * abs(A1c).max()
     p_direct = PressureSolver("direct").solve(A2, b2)
     assert np.abs(p - p_direct).max() < 1e-7 * np.abs(p_direct).max()
     fresh = PressureSolver("amg-cg", tol=1e-10)
