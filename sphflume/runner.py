@@ -347,6 +347,7 @@ def window_profiles(run_dir, window):
     y, depth = sampler.y, info["depth"]
     m = case.fluid.rho0 * case.numerics.dx ** 2
     bins = {}
+    tol = min(0.01 * window, 0.5 * case.output.interval)
     for f in sorted((d / "snapshots").glob("step_*.npz")):
         with np.load(f) as s:
             t = float(s["t"])
@@ -355,7 +356,8 @@ def window_profiles(run_dir, window):
         if t <= 0:
             continue  # the start state is no sample of the flow
         u = analysis.interpolate(pos, m / rho, vel, sampler.points, case.h, "mls")[:, 0]
-        k = int(np.floor((t - 1e-9) / window))
+        # a snapshot lands up to a step after its output time: bin by the output time
+        k = int(np.floor((t - tol) / window))
         acc = bins.setdefault(k, [np.zeros(y.size), 0])
         acc[0] += u
         acc[1] += 1
