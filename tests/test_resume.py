@@ -190,3 +190,29 @@ def test_restart_from_another_runs_checkpoint(reference, tmp_path):
     r = _cli("run", *CASE, "--set", "numerics.dx=0.01", "--restart-from", ck,
              "--out", str(tmp_path / "other"))
     assert r.returncode == 2 and "geometry" in r.stderr and "Traceback" not in r.stderr
+
+
+def test_checkpoint_between_coarse_refreshes_resumes_exactly(tmp_path):
+    """pressure.refresh_every = 3: a checkpoint taken between two refreshes holds the
+    matrix the coarse operators came from, so the restored solver continues bit for bit
+    (without it the states part within 6 steps)."""
+    from sphflume import case as C
+    from sphflume import checkpoint
+    from sphflume.solver import Simulation
+    over = ["numerics.dx=0.0125", "flume.length=0.6", "output.section=0.3",
+            "pressure.refresh_every=3"]
+    from test_case import ROOT
+    c = C.load(ROOT / "cases" / "laminar-d010.toml", over)
+    a = Simulation(c)
+    for _ in range(8):  # age 8 after the set-up at step 0: last refresh at age 6
+        a.step()
+    assert a.ppe._A_coarse is not a.ppe._A[0]
+    path = tmp_path / "checkpoint.npz"
+    checkpoint.save(path, a, {})
+    b = Simulation(c)
+    checkpoint.load(path, b)
+    for _ in range(6):
+        a.step()
+        b.step()
+        assert a.ppe.last_iterations == b.ppe.last_iterations
+    assert np.array_equal(a.parts.pos, b.parts.pos) and np.array_equal(a.parts.p, b.parts.p)
