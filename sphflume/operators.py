@@ -67,13 +67,15 @@ def geometry(indptr, jj, rx, ry, fij, vol):
 
 
 @njit(cache=True, parallel=True)
-def kernel_sum(indptr, jj, wij, f):
+def kernel_sum(indptr, jj, wij, f, where):
     """sum_b f_b W_ab over each particle's neighbours (self excluded), for the columns
-    of f (N, k)."""
+    of f (N, k), at the particles where `where` is True (0 elsewhere)."""
     n = indptr.shape[0] - 1
     nc = f.shape[1]
     out = np.zeros((n, nc))
     for a in prange(n):
+        if not where[a]:
+            continue
         for k in range(indptr[a], indptr[a + 1]):
             b = jj[k]
             for c in range(nc):

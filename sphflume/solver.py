@@ -23,9 +23,12 @@ from .particles import DUMMY, FLUID, INFLOW_DUMMY, INLET, MIRROR, OUTFLOW, PARKE
 from .pressure import DIRICHLET, EXCLUDED, MIRRORED, UNKNOWN, PressureSolver, assemble
 
 
-def _kernel_sum(nb, *fields):
-    """sum_b f_b W_ab for each field f (N,), as one (N, k) array."""
-    return op.kernel_sum(nb.indptr, nb.j, nb.wij, np.column_stack(fields).astype(float))
+def _kernel_sum(nb, *fields, where=None):
+    """sum_b f_b W_ab for each field f (N,), as one (N, k) array; only at the particles
+    of the mask `where` (0 elsewhere), if given."""
+    n = nb.indptr.shape[0] - 1
+    where = np.ones(n, np.bool_) if where is None else np.ascontiguousarray(where, np.bool_)
+    return op.kernel_sum(nb.indptr, nb.j, nb.wij, np.column_stack(fields).astype(float), where)
 
 
 class SimulationError(RuntimeError):
@@ -350,10 +353,10 @@ class Simulation:
         P.remove(bad)
         self.lost += int(bad.sum())
 
-    def _kernel_fill(self, nb, vol):
+    def _kernel_fill(self, nb, vol, where=None):
         """sum_b V_b W_ab + V_a W(0) with lattice volumes: 1 in a full kernel, 0.94 for a
         particle of the top row of a flat surface, 0.32 (h = 1.2 dx) for one alone."""
-        return _kernel_sum(nb, vol)[:, 0] + vol * w(0.0, self.h)
+        return _kernel_sum(nb, vol, where=where)[:, 0] + vol * w(0.0, self.h)
 
     def _shift_normal(self, nb, surf, normal):
         """Directions removed from the shift: 'none' (no shifting at the surface, the
@@ -369,7 +372,9 @@ class Simulation:
         """Unit surface normal at particles within a kernel of the free surface: the
         kernel-weighted mean of the free-surface particles' normals (0 elsewhere)."""
         s = np.where(surf, 1.0, 0.0)
-        n = _kernel_sum(nb, s * normal[:, 0], s * normal[:, 1])
+        # 0 away from the surface: sum only where a surface particle is in reach
+        near = op.any_neighbour(nb.indptr, nb.j, np.ascontiguousarray(surf, np.bool_))
+        n = _kernel_sum(nb, s * normal[:, 0], s * normal[:, 1], where=near)
         n += (s * w(0.0, h))[:, None] * normal  # self term, same scale as the neighbours'
         g = np.sqrt((n ** 2).sum(1))
         return np.where(g[:, None] > 1e-12, n / np.maximum(g, 1e-300)[:, None], 0.0)
@@ -383,14 +388,15 @@ class Simulation:
         surface, where the plain mean is biased by h du/dy."""
         k = self.parts.kind
         fw = np.where((k == FLUID) | (k == OUTFLOW) | (k == INLET), vol, 0.0)
-        den = np.maximum(self._kernel_fill(nb, fw), 1e-300)
+        den = np.maximum(self._kernel_fill(nb, fw, sel), 1e-300)
         if grad is None:
-            num = _kernel_sum(nb, fw * vel[:, 1])[:, 0] + fw * w(0.0, self.h) * vel[:, 1]
+            num = _kernel_sum(nb, fw * vel[:, 1], where=sel)[:, 0] + fw * w(0.0, self.h) * vel[:, 1]
             vel[sel, 1] += beta * (num[sel] / den[sel] - vel[sel, 1])
             return
         P = self.parts
         # sums of f_b - f_a (the self term adds nothing to a difference)
-        s = _kernel_sum(nb, fw, fw * vel[:, 0], fw * vel[:, 1], fw * P.pos[:, 0], fw * P.pos[:, 1])
+        s = _kernel_sum(nb, fw, fw * vel[:, 0], fw * vel[:, 1], fw * P.pos[:, 0], fw * P.pos[:, 1],
+                        where=sel)
         d = (s[:, 1:] - s[:, :1] * np.column_stack([vel, P.pos])) / den[:, None]
         du = d[:, 0] - grad[:, 0] * d[:, 2] - grad[:, 1] * d[:, 3]
         vel[sel, 0] += beta * du[sel]
