@@ -128,21 +128,27 @@ def test_shifting_does_not_lift_the_rows_below_a_flat_surface(mode):
         assert np.abs(ds[second, 1]).min() > 0.005 * dx
 
 
+def _surface_lattice(dx=0.01):
+    """A 30 x 30 lattice as a bare Simulation sees it, its top rows (`near`: the surface
+    and its neighbours) and their middle part away from the side edges (`mid`)."""
+    from types import SimpleNamespace
+    cl = Cloud(30, dx)
+    n = len(cl.pos)
+    sim = Simulation.__new__(Simulation)
+    sim.h = 1.2 * dx
+    sim.parts = SimpleNamespace(kind=np.zeros(n, np.int8), pos=cl.pos)
+    x, y = cl.pos[:, 0], cl.pos[:, 1]
+    near = sim._near_surface(cl.nb, cl.divr < 1.5) & (y > 0.2)  # the top rows only
+    return cl, sim, near, near & (x > 0.08) & (x < 0.22)
+
+
 def test_surface_filter_damps_the_particle_scale_and_keeps_a_smooth_v():
     """numerics.surface_filter: v <- v + beta (<v> - v) near the surface; a 3 dx wave
     (the surface mode the flume grows) loses most of itself in one full relaxation, a
     linear v field is kept to O(h^2)."""
-    from types import SimpleNamespace
-    dx = 0.01
-    cl = Cloud(30, dx)
-    pos, nb, vol, divr = cl.pos, cl.nb, cl.vol, cl.divr
-    n = len(pos)
-    sim = Simulation.__new__(Simulation)
-    sim.h = 1.2 * dx
-    sim.parts = SimpleNamespace(kind=np.zeros(n, np.int8))
-    x, y = pos[:, 0], pos[:, 1]
-    near = sim._near_surface(nb, divr < 1.5) & (y > 0.2)  # the top rows only
-    mid = near & (x > 0.08) & (x < 0.22)
+    cl, sim, near, mid = _surface_lattice()
+    nb, vol, n, dx = cl.nb, cl.vol, len(cl.pos), cl.dx
+    x = cl.pos[:, 0]
     wave = 0.01 * np.cos(2 * np.pi * x / (3 * dx))
     vel = np.zeros((n, 2))
     vel[:, 1] = wave
@@ -162,18 +168,10 @@ def test_surface_filter_of_u_keeps_a_shear_and_damps_the_particle_scale():
     by ~h du/dy (measured below); the linear correction keeps the shear to round-off,
     and a 3 dx wave in u is damped (measured: 0.48 of it is left by one full relaxation,
     against 0.35 for the v filter: the corrected gradient sees part of the wave)."""
-    from types import SimpleNamespace
     from sphflume import operators as op
-    dx = 0.01
-    cl = Cloud(30, dx)
-    pos, nb, vol, divr = cl.pos, cl.nb, cl.vol, cl.divr
-    n = len(pos)
-    sim = Simulation.__new__(Simulation)
-    sim.h = 1.2 * dx
-    sim.parts = SimpleNamespace(kind=np.zeros(n, np.int8), pos=pos)
-    x, y = pos[:, 0], pos[:, 1]
-    near = sim._near_surface(nb, divr < 1.5) & (y > 0.2)
-    mid = near & (x > 0.08) & (x < 0.22)
+    cl, sim, near, mid = _surface_lattice()
+    nb, vol, n, dx = cl.nb, cl.vol, len(cl.pos), cl.dx
+    x, y = cl.pos[:, 0], cl.pos[:, 1]
 
     def filtered(u):
         vel = np.column_stack([u, np.zeros(n)])
