@@ -128,6 +128,8 @@ def _windows(run_dir, window):
         return 0
     for r in rows:
         line = f"t = {r['t0']:g}-{r['t1']:g} s ({r['samples']} snapshots):"
+        if r["change"] == r["change"]:  # not the first window
+            line += f" change {100 * r['change']:.2f}%;"
         if "l2" in r:
             line += f" L2 {100 * r['l2']:.2f}%, max {100 * r['max_error']:.2f}%;"
         line += (f" first row {r['u_first']:.4f} (ref {r['u_first_ref']:.4f}), top"

@@ -361,11 +361,16 @@ def window_profiles(run_dir, window):
         acc = bins.setdefault(k, [np.zeros(y.size), 0])
         acc[0] += u
         acc[1] += 1
-    rows = []
+    rows, prev = [], None
     for k in sorted(bins):
         u = bins[k][0] / bins[k][1]
         ref = reference_profile(case, y, depth, u)
         row = dict(t0=k * window, t1=(k + 1) * window, samples=bins[k][1])
+        # the profile's change from the window before, relative: 0 when steady (up to the
+        # windows' sampling noise)
+        row["change"] = (float(np.linalg.norm(u - prev) / np.linalg.norm(u))
+                         if prev is not None else float("nan"))
+        prev = u
         if case.u_max > 0:
             l2, linf = analysis.profile_errors(u, ref)
             row.update(l2=l2, max_error=linf)

@@ -66,6 +66,7 @@ def test_windows_judge_the_development(flume, capsys):
     assert list(rows["t1"]) == [1, 2, 3, 4]
     assert np.all(np.diff(rows["l2"]) < 0), rows["l2"]
     assert rows["u_first"][-1] < rows["u_first"][0]  # the bed slows the first row
+    assert np.isnan(rows["change"][0]) and np.all(rows["change"][1:] > 0.005), rows["change"]
     assert "L2" in capsys.readouterr().out
     assert main(["windows", str(out), "--window", "0"]) == 2
     assert main(["windows", str(out / "nothing")]) == 2
