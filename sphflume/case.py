@@ -171,6 +171,13 @@ class Pressure:
                                 "it leaves the pressure operators (it stands in air)", "-",
                                 lo=0.0, hi=1.0)
     fs_density: float = F(0.95, "density ratio of the free-surface test", "-", lo=0.5, hi=1.0)
+    fs_interior_divergence: float = F(1.8, "with free_surface = 'divergence', a particle whose "
+                                      "kernel is this full (div r >= this, 2 in a full 2D "
+                                      "kernel) is interior whatever its density: a density "
+                                      "deficit there is a void in the flow, not a surface "
+                                      "(near a mirror bed such voids, flagged P = 0, drew "
+                                      "particles through the bed); 2 or more = the plain rule",
+                                      "-", lo=1.5, hi=3.0)
 
 
 @dataclass(frozen=True)

@@ -145,7 +145,7 @@ class Simulation:
         vol = np.where(boundary, m / rho0, m / rho)
         divr, L, normal = op.geometry(*args, nb.fij, vol)
         if pc.free_surface == "divergence":
-            surf = (divr < 1.5) | (rho < pc.fs_density * rho0)
+            surf = (divr < 1.5) | ((rho < pc.fs_density * rho0) & (divr < pc.fs_interior_divergence))
         else:
             surf = rho < pc.fs_density * rho0
         solved = op.is_solved(kind)
