@@ -559,6 +559,15 @@ def warnings_for(c):
             out.append(f"output.section = {c.output.section:g} m lies inside the estimated "
                        f"development zone ({ldev:.2f} m, {src}): the profile "
                        "will not be developed")
+    if c.flume.type == "channel" and c.flow.feed_velocity > 0:
+        # the profile window must see fluid that entered through the inlet
+        transit = c.output.section / c.flow.feed_velocity
+        if c.run.t_end - c.output.average_window < transit:
+            out.append(f"run.t_end = {c.run.t_end:g} s: the averaging window starts at "
+                       f"{c.run.t_end - c.output.average_window:g} s, before the inflow's "
+                       f"fluid reaches the section (x = {c.output.section:g} m at "
+                       f"{c.flow.feed_velocity:.3g} m/s: {transit:.1f} s); the profile is "
+                       "the initial fill's")
     return out
 
 

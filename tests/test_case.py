@@ -82,3 +82,12 @@ def test_development_warning_only_for_a_uniform_inflow():
     assert any("development zone" in w for w in C.warnings_for(c))
     c = C.load(ROOT / "cases" / "laminar-d010-developed.toml", short)
     assert not C.warnings_for(c)
+
+
+def test_a_window_before_the_inflow_reaches_the_section_warns():
+    """A deeper laminar case gets a longer flume (Re grows as d^3): with the shipped
+    t_end the profile window would average the initial fill."""
+    c = C.load(ROOT / "cases" / "laminar-d010.toml", ["flow.depth=0.15", "run.t_end=15"])
+    assert any("before the inflow's fluid reaches the section" in w for w in C.warnings_for(c))
+    for f in sorted((ROOT / "cases").glob("*.toml")):
+        assert not any("reaches the section" in w for w in C.warnings_for(C.load(f))), f.name
