@@ -276,6 +276,7 @@ class MirrorBed:
         self.idx = np.zeros(0, np.int64)
         self.src = np.zeros(0, np.int64)
         self.normal = np.zeros((0, 2))
+        self.reflections = 0  # particles put back across the bed (keep_out)
 
     def update(self, parts):
         """Remake the ghosts from the particles' current positions and velocities."""
@@ -286,6 +287,26 @@ class MirrorBed:
         self.idx = parts.set_mirrors(mpos[keep], np.zeros((self.src.size, 2)), self.src)
         self.reflect_velocity(parts.vel)
         return self.idx
+
+    def keep_out(self, parts):
+        """The bed is impermeable: a fluid particle that the step carried across the bed
+        line changes place with its mirror image (position and velocity reflected, as
+        its ghost would have come out; Cummins & Rudman's mirror bed has no repulsion of
+        its own). Returns the number put back."""
+        k = parts.kind
+        cand = np.flatnonzero((k == FLUID) | (k == OUTFLOW))
+        _, mpos, nrm = reflect_across_polyline(parts.pos, cand, self.poly, self.reach)
+        # signed distance s < 0 below the line: r_mirror - r = -2 s n
+        crossed = ((mpos - parts.pos[cand]) * nrm).sum(1) > 0.0
+        if not crossed.any():
+            return 0
+        i, n = cand[crossed], nrm[crossed]
+        parts.pos[i] = mpos[crossed]
+        u = parts.vel[i]
+        un = (u * n).sum(1)
+        parts.vel[i] = u - 2.0 * np.minimum(un, 0.0)[:, None] * n
+        self.reflections += int(i.size)
+        return int(i.size)
 
     def reflect_velocity(self, vel):
         """Ghost velocities from their sources: R u (free slip) or -u (no-slip),

@@ -34,6 +34,8 @@ def _scalars(sim):
                       total_iterations=ppe.total_iterations, solves=ppe.solves,
                       rebuilds=ppe.rebuilds, iters_at_build=ppe._iters_at_build,
                       age=ppe._age))
+    if sim.mirror is not None:
+        s["mirror_reflections"] = sim.mirror.reflections
     if sim.piston is not None:
         s["piston_created"] = sim.piston.created
         s["outflow_deleted"] = sim.outflow.deleted
@@ -101,6 +103,8 @@ def load(path, sim):
     ppe.total_iterations, ppe.solves, ppe.rebuilds = (q["total_iterations"], q["solves"],
                                                       q["rebuilds"])
     ppe._iters_at_build, ppe._age = q["iters_at_build"], q["age"]
+    if sim.mirror is not None:
+        sim.mirror.reflections = s.get("mirror_reflections", 0)
     if sim.piston is not None:
         sim.piston.created = s["piston_created"]
         sim.outflow.deleted = s["outflow_deleted"]

@@ -273,6 +273,8 @@ def _finish(case, sim, sampler, out, wall, particle_steps):
         ppe_rebuilds=sim.ppe.rebuilds, dt_last_s=sim.dt,
         **sim.accounting(),
     )
+    if sim.mirror is not None:
+        s["mirror_bed_reflections"] = sim.mirror.reflections
     if case.flume.type == "channel":
         if case.turbulent:
             s["u_star_m_per_s"] = case.u_star

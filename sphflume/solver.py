@@ -279,6 +279,8 @@ class Simulation:
         self.acc_max = float(np.sqrt((a ** 2).sum(1)).max()) if a.size else 0.0
         P.vel = unew
         P.pos = newpos
+        if mir is not None:
+            mir.keep_out(P)
 
         # boundaries
         if self.piston is not None:

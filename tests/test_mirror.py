@@ -180,3 +180,26 @@ def test_wall_function_stress_acts_on_the_bed_length_against_the_flow(theta):
     normal = np.array([-np.sin(theta), np.cos(theta)])
     assert np.abs(acc[:n] @ normal).max() < 1e-12 * np.abs(acc).max()
     assert (acc[:n] @ tang <= 0).all() and (acc[:n][t > 2 * H] == 0).all()
+
+
+@pytest.mark.parametrize("theta", [0.0, 0.3])
+def test_a_particle_carried_through_the_mirror_bed_comes_back_as_its_image(theta):
+    """keep_out: the mirror bed is impermeable. A particle 0.3 dx below the (sloping)
+    bed line, moving into it, is put at its image 0.3 dx above with the normal velocity
+    reversed; the rest are untouched."""
+    pos, poly, t = _fluid_over_line(theta)
+    c, s = np.cos(theta), np.sin(theta)
+    n, tang = np.array([-s, c]), np.array([c, s])
+    vel = np.tile(0.4 * tang - 0.1 * n, (pos.shape[0], 1))
+    i = np.flatnonzero(np.isclose(t, 0.5 * DX))[12]  # a first-row particle mid-lattice
+    pos[i] -= 0.8 * DX * n  # from 0.5 dx above the line to 0.3 dx below
+    P = _particles(pos, vel)
+    bed = MirrorBed(dict(poly=poly), _Case("mirror"))
+    assert bed.keep_out(P) == 1 and bed.reflections == 1
+    np.testing.assert_allclose(P.pos[i] @ n, 0.3 * DX, atol=1e-14)
+    np.testing.assert_allclose(P.pos[i] @ tang, pos[i] @ tang, atol=1e-14)
+    np.testing.assert_allclose(P.vel[i] @ n, 0.1, atol=1e-14)
+    np.testing.assert_allclose(P.vel[i] @ tang, 0.4, atol=1e-14)
+    others = np.arange(pos.shape[0]) != i
+    assert np.array_equal(P.pos[others], pos[others]) and np.array_equal(P.vel[others], vel[others])
+    assert bed.keep_out(P) == 0
