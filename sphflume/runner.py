@@ -43,10 +43,15 @@ class ProfileSampler:
     def profile(self, sim):
         """Instantaneous (u, v, p) at the sample points."""
         P = sim.parts
-        f = (P.kind == FLUID) | (P.kind == OUTFLOW)
-        vol = sim.m / P.rho[f]
-        vals = np.column_stack([P.vel[f], P.p[f]])
-        return analysis.interpolate(P.pos[f], vol, vals, self.points, sim.h, "mls")
+        return self.interpolate(P.kind, P.pos, P.rho, np.column_stack([P.vel, P.p]))
+
+    def interpolate(self, kind, pos, rho, values):
+        """MLS kernel interpolation of the flow particles' (N, k) values at the sample
+        points (a run's state or a snapshot's arrays)."""
+        f = (kind == FLUID) | (kind == OUTFLOW)
+        c = self.case
+        vol = c.fluid.rho0 * c.numerics.dx ** 2 / rho[f]
+        return analysis.interpolate(pos[f], vol, values[f], self.points, c.h, "mls")
 
     def maybe_sample(self, sim):
         if sim.t + 1e-12 < self.next_t:
@@ -347,17 +352,14 @@ def window_profiles(run_dir, window):
     _, info = build(case)
     sampler = ProfileSampler(case, info)
     y, depth = sampler.y, info["depth"]
-    m = case.fluid.rho0 * case.numerics.dx ** 2
     bins = {}
     tol = min(0.01 * window, 0.5 * case.output.interval)
     for f in sorted((d / "snapshots").glob("step_*.npz")):
         with np.load(f) as s:
             t = float(s["t"])
-            sel = (s["kind"] == FLUID) | (s["kind"] == OUTFLOW)
-            pos, vel, rho = s["pos"][sel], s["vel"][sel], s["rho"][sel]
-        if t <= 0:
-            continue  # the start state is no sample of the flow
-        u = analysis.interpolate(pos, m / rho, vel, sampler.points, case.h, "mls")[:, 0]
+            if t <= 0:
+                continue  # the start state is no sample of the flow
+            u = sampler.interpolate(s["kind"], s["pos"], s["rho"], s["vel"])[:, 0]
         # a snapshot lands up to a step after its output time: bin by the output time
         k = int(np.floor((t - tol) / window))
         acc = bins.setdefault(k, [np.zeros(y.size), 0])

@@ -243,8 +243,10 @@ class Simulation:
             mir.reflect_velocity(unew)
 
         # 5. positions: eq. (10) + XSPH, then shifting with a Taylor velocity correction
+        # particles within a kernel of the fluid's free surface (shift normal, filter)
+        near_fs = self._near_surface(nb, surf & fluid)
         dv, ds = op.xsph_and_shift(*args, nb.wij, nb.fij, m, rho, vol, unew, kind,
-                                   self._shift_normal(nb, surf & fluid, normal),
+                                   self._shift_normal(nb, surf & fluid, normal, near_fs),
                                    c.numerics.xsph, c.numerics.shifting,
                                    c.numerics.shifting_model == "lind", h, self.dx, dt, self.w_dx)
         # eq. (10) averages u_t and u_t+1; with the surface's restoring force taken at r_t
@@ -264,13 +266,11 @@ class Simulation:
             unew[:, 0] += G[:, 0] * ds[:, 0] + G[:, 1] * ds[:, 1]
             unew[:, 1] += G[:, 2] * ds[:, 0] + G[:, 3] * ds[:, 1]
         if c.numerics.surface_filter > 0:
+            grad = None
             if c.numerics.surface_filter_components == "both":
-                if G is None:
-                    G = op.velocity_gradient(*args, nb.fij, vol, L, unew)
-            else:
-                G = None
-            self._filter_surface_v(nb, unew, fluid & self._near_surface(nb, surf & fluid),
-                                   vol, min(1.0, c.numerics.surface_filter * dt), G)
+                grad = G if G is not None else op.velocity_gradient(*args, nb.fij, vol, L, unew)
+            self._filter_surface_v(nb, unew, fluid & near_fs, vol,
+                                   min(1.0, c.numerics.surface_filter * dt), grad)
         if self.piston is not None and c.inflow.damping_length > 0:
             s = 1.0 - P.pos[:, 0] / c.inflow.damping_length
             sponge = fluid & (s > 0)
@@ -355,27 +355,29 @@ class Simulation:
         P.remove(bad)
         self.lost += int(bad.sum())
 
-    def _kernel_fill(self, nb, vol, where=None):
+    def _kernel_fill(self, nb, vol):
         """sum_b V_b W_ab + V_a W(0) with lattice volumes: 1 in a full kernel, 0.94 for a
         particle of the top row of a flat surface, 0.32 (h = 1.2 dx) for one alone."""
-        return _kernel_sum(nb, vol, where=where)[:, 0] + vol * w(0.0, self.h)
+        return _kernel_sum(nb, vol)[:, 0] + vol * w(0.0, self.h)
 
-    def _shift_normal(self, nb, surf, normal):
+    def _shift_normal(self, nb, surf, normal, near=None):
         """Directions removed from the shift: 'none' (no shifting at the surface, the
         rows below shift freely) or 'tangential' (Lind et al. 2012: within a kernel of
-        the surface only the tangential part)."""
+        the surface only the tangential part). `near`: _near_surface(nb, surf), if the
+        caller has it."""
         if self.case.numerics.shifting_surface == "tangential":
-            return self._surface_normal(nb, surf, normal, self.h)
+            return self._surface_normal(nb, surf, normal, self.h, near)
         # the own grad C direction: its removal leaves no shift at all
         return np.where(surf[:, None], normal, 0.0)
 
     @staticmethod
-    def _surface_normal(nb, surf, normal, h):
+    def _surface_normal(nb, surf, normal, h, near=None):
         """Unit surface normal at particles within a kernel of the free surface: the
         kernel-weighted mean of the free-surface particles' normals (0 elsewhere)."""
         s = np.where(surf, 1.0, 0.0)
         # 0 away from the surface: sum only where a surface particle is in reach
-        near = op.any_neighbour(nb.indptr, nb.j, np.ascontiguousarray(surf, np.bool_))
+        if near is None:
+            near = Simulation._near_surface(nb, surf)
         n = _kernel_sum(nb, s * normal[:, 0], s * normal[:, 1], where=near)
         n += (s * w(0.0, h))[:, None] * normal  # self term, same scale as the neighbours'
         g = np.sqrt((n ** 2).sum(1))
@@ -388,17 +390,20 @@ class Simulation:
         velocity gradient, (N, 4)) also u <- u + beta (<u> - u - grad u . (<r> - r)):
         the linear correction keeps a sheared u below the truncated kernel of the
         surface, where the plain mean is biased by h du/dy."""
-        k = self.parts.kind
+        P = self.parts
+        k = P.kind
         fw = np.where((k == FLUID) | (k == OUTFLOW) | (k == INLET), vol, 0.0)
-        den = np.maximum(self._kernel_fill(nb, fw, sel), 1e-300)
+        fw0 = fw * w(0.0, self.h)  # the self term
         if grad is None:
-            num = _kernel_sum(nb, fw * vel[:, 1], where=sel)[:, 0] + fw * w(0.0, self.h) * vel[:, 1]
+            s = _kernel_sum(nb, fw, fw * vel[:, 1], where=sel)
+            den = np.maximum(s[:, 0] + fw0, 1e-300)
+            num = s[:, 1] + fw0 * vel[:, 1]
             vel[sel, 1] += beta * (num[sel] / den[sel] - vel[sel, 1])
             return
-        P = self.parts
-        # sums of f_b - f_a (the self term adds nothing to a difference)
         s = _kernel_sum(nb, fw, fw * vel[:, 0], fw * vel[:, 1], fw * P.pos[:, 0], fw * P.pos[:, 1],
                         where=sel)
+        den = np.maximum(s[:, 0] + fw0, 1e-300)
+        # sums of f_b - f_a (the self term adds nothing to a difference)
         d = (s[:, 1:] - s[:, :1] * np.column_stack([vel, P.pos])) / den[:, None]
         du = d[:, 0] - grad[:, 0] * d[:, 2] - grad[:, 1] * d[:, 3]
         vel[sel, 0] += beta * du[sel]
