@@ -199,9 +199,9 @@ def test_checkpoint_between_coarse_refreshes_resumes_exactly(tmp_path):
     from sphflume import case as C
     from sphflume import checkpoint
     from sphflume.solver import Simulation
+    from test_case import ROOT
     over = ["numerics.dx=0.0125", "flume.length=0.6", "output.section=0.3",
             "pressure.refresh_every=3"]
-    from test_case import ROOT
     c = C.load(ROOT / "cases" / "laminar-d010.toml", over)
     a = Simulation(c)
     for _ in range(8):  # age 8 after the set-up at step 0: last refresh at age 6
