@@ -128,7 +128,8 @@ class Outflow:
     velocity 'extrapolated': every step, row-wise zero-gradient values from the
     fluid within 2h upstream of x_out; the velocity is scaled so that the outflow
     discharge equals the inflow's (FLUME-NOTES: plain extrapolation fed the bed's
-    deceleration back and the flume filled up); the bed row's v is never negative.
+    deceleration back and the flume filled up); no row runs backwards (u >= 0) and the
+    bed row's v is never negative.
     velocity 'radiating': the same, with the discharge q_in + sqrt(g d) (eta - d).
     """
 
@@ -189,6 +190,12 @@ class Outflow:
             return
         ok, (u, v, p) = row_means(y[up], yb, self.dx,
                                   (parts.vel[up, 0], parts.vel[up, 1], parts.p[up]))
+        # no inflow through an outflow: a zero-gradient u lets a slow near-bed row run
+        # backwards, and its OUTFLOW particles then drift upstream of x_out (measured,
+        # laminar-d010 at dx = 0.005: the bed rows at -0.05 to -0.12 m/s from 6 s on,
+        # frozen particles at x_out - 2 dx by 16 s, the corner emptied, its bed went dry
+        # and a particle was thrown through it at 16.2 s)
+        u = np.maximum(u, 0.0)
         q = u[ok].sum() * self.dx
         if self.mode == "radiating":
             # Sommerfeld condition for the long wave leaving the flume: its flux

@@ -54,6 +54,26 @@ def test_extrapolated_outflow_keeps_the_inflow_discharge():
     assert abs(_prescribed_discharge(sim, c) - q_in) < 1e-3 * q_in
 
 
+@pytest.mark.parametrize("mode", ["extrapolated", "radiating"])
+def test_outflow_rows_never_run_backwards(mode):
+    """A slow near-bed row upstream running backwards must not make its OUTFLOW particles
+    feed fluid back upstream (the open boundary would turn into an inflow); the rows
+    still carry the discharge."""
+    c = channel_case(outflow={"velocity": mode})
+    sim = Simulation(c)
+    P, out, dx = sim.parts, sim.outflow, c.numerics.dx
+    up = (P.kind == FLUID) & (P.pos[:, 0] > out.x_out - 2 * c.h)
+    low = up & (P.pos[:, 1] < 2 * dx)  # the two bed rows
+    P.vel[low, 0] = -0.05
+    q_in = sim.piston.discharge(0.0)
+    out.update(P, q_in)
+    o = P.kind == OUTFLOW
+    rows = np.floor(P.pos[o, 1] / dx).astype(int)
+    assert (P.vel[o, 0][rows < 2] == 0.0).all()
+    assert (P.vel[o, 0] >= 0.0).all()
+    assert abs(_prescribed_discharge(sim, c) - q_in) < 1e-3 * q_in
+
+
 def test_radiating_depth_is_low_passed_over_the_transit_time():
     c = channel_case(outflow={"velocity": "radiating"})
     sim = Simulation(c)
