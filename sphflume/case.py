@@ -232,8 +232,9 @@ class Outflow:
     buffer: float | None = F(None, "length past x_out after which particles are deleted; "
                              "default 3 h", "m", lo=0.0, lo_open=True, kind=float)
     velocity: str = F("radiating", "velocity of OUTFLOW particles: 'frozen' (the paper), "
-                      "'extrapolated' (row-wise zero gradient from the fluid upstream, scaled to "
-                      "the inflow discharge; a long wave reflects from it as from a wall) or "
+                      "'extrapolated' (row-wise zero gradient from the fluid upstream, no row "
+                      "running backwards, scaled to the inflow discharge; a long wave reflects "
+                      "from it as from a wall) or "
                       "'radiating' (the same shape, discharge q_in + sqrt(g d) (eta - d) from the "
                       "depth eta just upstream, so that long waves leave the flume)",
                       choices=("frozen", "extrapolated", "radiating"))
