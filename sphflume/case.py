@@ -171,13 +171,14 @@ class Pressure:
                                 "it leaves the pressure operators (it stands in air)", "-",
                                 lo=0.0, hi=1.0)
     fs_density: float = F(0.95, "density ratio of the free-surface test", "-", lo=0.5, hi=1.0)
-    fs_interior_divergence: float = F(1.8, "with free_surface = 'divergence', a particle whose "
-                                      "kernel is this full (div r >= this, 2 in a full 2D "
-                                      "kernel) is interior whatever its density: a density "
-                                      "deficit there is a void in the flow, not a surface "
-                                      "(near a mirror bed such voids, flagged P = 0, drew "
-                                      "particles through the bed); 2 or more = the plain rule",
-                                      "-", lo=1.5, hi=3.0)
+    fs_interior_divergence: float | None = F(
+        None, "with free_surface = 'divergence', a particle whose kernel is this full (div r "
+        ">= this, 2 in a full 2D kernel) is interior whatever its density: a density deficit "
+        "there is a void in the flow, not a surface (near a mirror bed such voids, flagged "
+        "P = 0, drew particles through the bed); 2 or more = the plain rule. Default: 1.8 "
+        "with a mirror bed, 3 (the plain rule) otherwise: at a laminar free surface the "
+        "exception took top-row particles for interior and roughened the surface",
+        "-", lo=1.5, hi=3.0, kind=float)
 
 
 @dataclass(frozen=True)
@@ -513,6 +514,9 @@ def resolve(c):
         raise CaseError("bed.wall_function", c.bed.wall_function,
                         f"needs bed.treatment = 'mirror' (a free-slip mirror bed), not "
                         f"{c.bed.treatment!r}: the no-slip beds have their own friction")
+    fsd = c.pressure.fs_interior_divergence
+    if fsd is None:
+        fsd = 1.8 if c.bed.treatment != "dummy" else 3.0
     comps = num.surface_filter_components
     if comps == "auto":
         comps = "both" if c.turbulent else "vertical"
@@ -529,6 +533,7 @@ def resolve(c):
         output=dataclasses.replace(c.output, section=float(section), average_window=float(window)),
         outflow=dataclasses.replace(c.outflow, buffer=float(buffer)),
         numerics=dataclasses.replace(num, surface_filter_components=comps),
+        pressure=dataclasses.replace(c.pressure, fs_interior_divergence=float(fsd)),
     )
 
 

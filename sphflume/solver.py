@@ -31,6 +31,16 @@ def _kernel_sum(nb, *fields, where=None):
     return op.kernel_sum(nb.indptr, nb.j, nb.wij, np.column_stack(fields).astype(float), where)
 
 
+def free_surface_flags(divr, rho, rho0, pc):
+    """Free-surface particles (Dirichlet P): 'density', rho < fs_density rho0 (the paper's
+    rule, with 0.99); 'divergence', div r < 1.5 (Lee et al. 2008) or that density deficit
+    where the kernel is not full (div r < fs_interior_divergence; pc = case.pressure)."""
+    low = rho < pc.fs_density * rho0
+    if pc.free_surface != "divergence":
+        return low
+    return (divr < 1.5) | (low & (divr < pc.fs_interior_divergence))
+
+
 class SimulationError(RuntimeError):
     """A numerical failure: names the condition, the step and the time."""
 
@@ -144,10 +154,7 @@ class Simulation:
         boundary = np.arange(P.n) < P.n_boundary
         vol = np.where(boundary, m / rho0, m / rho)
         divr, L, normal = op.geometry(*args, nb.fij, vol)
-        if pc.free_surface == "divergence":
-            surf = (divr < 1.5) | ((rho < pc.fs_density * rho0) & (divr < pc.fs_interior_divergence))
-        else:
-            surf = rho < pc.fs_density * rho0
+        surf = free_surface_flags(divr, rho, rho0, pc)
         solved = op.is_solved(kind)
         # a wall particle is dry (Dirichlet) well clear of the fluid rule's threshold: the
         # wall at the water line sits at rho ~ 0.956 rho0 and must not flicker

@@ -91,3 +91,22 @@ def test_a_window_before_the_inflow_reaches_the_section_warns():
     assert any("before the inflow's fluid reaches the section" in w for w in C.warnings_for(c))
     for f in sorted((ROOT / "cases").glob("*.toml")):
         assert not any("reaches the section" in w for w in C.warnings_for(C.load(f))), f.name
+
+
+def test_full_kernel_exception_is_the_mirror_beds_only():
+    """The density half of the 'divergence' surface test skips full kernels (div r >= 1.8)
+    only with a mirror bed (near-bed voids there); elsewhere the plain rule, since at a
+    laminar free surface the exception roughened the surface (session 7, dt = 2e-4)."""
+    import numpy as np
+
+    from sphflume.solver import free_surface_flags
+    lam = C.load(ROOT / "cases" / "laminar-d010.toml")
+    mir = C.load(ROOT / "cases" / "mirror-d010.toml")
+    assert lam.pressure.fs_interior_divergence == 3.0
+    assert mir.pressure.fs_interior_divergence == 1.8
+    over = C.load(ROOT / "cases" / "laminar-d010.toml", ["pressure.fs_interior_divergence=1.9"])
+    assert over.pressure.fs_interior_divergence == 1.9
+    divr = np.array([1.4, 1.7, 1.85, 1.95, 1.95])
+    rho = np.array([990.0, 940.0, 940.0, 940.0, 990.0])
+    assert free_surface_flags(divr, rho, 1000.0, lam.pressure).tolist() == [1, 1, 1, 1, 0]
+    assert free_surface_flags(divr, rho, 1000.0, mir.pressure).tolist() == [1, 1, 0, 0, 0]
