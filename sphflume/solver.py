@@ -268,7 +268,16 @@ class Simulation:
         newpos = P.pos + np.where(moving[:, None], dt * np.where(fluid[:, None], adv, P.vel), 0.0)
         G = None
         if c.numerics.shifting > 0:
-            G = op.velocity_gradient(*args, nb.fij, vol, L, unew)
+            if mir is not None and mir.noslip:
+                # the no-slip ghosts' -u is an odd extension: over a plug it jumps by 2u
+                # across the bed, and the shift's Taylor term G.ds with that gradient pumped
+                # momentum into the first rows (mirror-noslip, dx = 0.0125, no SPS: first
+                # row 0.54 -> 0.72 m/s in 4 s; 0.53-0.54 with the fluid's own gradient)
+                vf = np.where(ghost, 0.0, vol)
+                G = op.velocity_gradient(*args, nb.fij, vf, op.geometry(*args, nb.fij, vf)[1],
+                                         unew)
+            else:
+                G = op.velocity_gradient(*args, nb.fij, vol, L, unew)
             newpos += ds
             unew[:, 0] += G[:, 0] * ds[:, 0] + G[:, 1] * ds[:, 1]
             unew[:, 1] += G[:, 2] * ds[:, 0] + G[:, 3] * ds[:, 1]

@@ -30,7 +30,8 @@ def runs():
     return {k: _near_bed_u(*v) for k, v in {
         "sps": ["turbulence.model=sps"], "none": ["turbulence.model=none"],
         "mirror": ["bed.treatment=mirror"],
-        "wall-function": ["bed.treatment=mirror", "bed.wall_function=log-law"]}.items()}
+        "wall-function": ["bed.treatment=mirror", "bed.wall_function=log-law"],
+        "noslip": ["bed.treatment=mirror-noslip", "turbulence.model=none"]}.items()}
 
 
 def test_sps_adds_the_bed_drag(runs):
@@ -61,3 +62,15 @@ def test_wall_function_brakes_the_mirror_bed(runs):
     u_mirror, _ = runs["mirror"]
     assert u_mirror - u_wf > 0.01
     assert sim.mirror.wall_function
+
+
+def test_noslip_mirror_bed_does_not_pump_the_first_row(runs):
+    """The no-slip mirror (ghosts at -u) is a drag, never a source: without SPS its first
+    row must not outrun the free-slip mirror's, which gains only g S0 t. The shift's
+    Taylor term with the ghosts' odd velocity pumped it (measured after 0.5 s: 0.560 m/s
+    against 0.5425 free slip; 4 m flume: 0.54 -> 0.72 m/s in 4 s); with the fluid's own
+    gradient 0.5432."""
+    u_ns, sim = runs["noslip"]
+    u_mirror, _ = runs["mirror"]
+    assert sim.mirror is not None and sim.mirror.noslip
+    assert u_ns - u_mirror < 0.005
