@@ -150,6 +150,12 @@ class Pressure:
                     "'divergence' (div u*/dt) or 'mixed' (div u*/dt + alpha density term, "
                     "Asai et al. 2012)", choices=("density", "divergence", "mixed"))
     alpha: float = F(0.05, "weight of the density term in the 'mixed' source", "-", lo=0.0, hi=1.0)
+    alpha_dt: float = F(2e-3, "time step at and above which alpha is the fraction of the "
+                        "density error the 'mixed' source removes a step; at a smaller dt the "
+                        "fraction is alpha dt / alpha_dt, so that the relaxation time "
+                        "(alpha_dt / alpha = 0.04 s) and the velocity kick it gives (about "
+                        "alpha delta dx / dt) do not grow as dt falls", "s", lo=0.0,
+                        lo_open=True)
     wall_source: str = F("fluid", "div u* of the 'divergence'/'mixed' source on wall rows: "
                          "'fluid' (from the fluid's velocities relative to the wall particle) or "
                          "'full' (all neighbours; a piston sliding over the resting bed then "

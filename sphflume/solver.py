@@ -230,7 +230,10 @@ class Simulation:
                 near = self._near_surface(nb, surf)
                 drho = np.where(near, np.minimum(rho0 - rho, 0.0), rho0 - rho)
                 drho = np.where(fluid, drho, 0.0)
-                src += pc.alpha * drho / (rho0 * dt * dt)
+                # alpha is the fraction a step at dt >= alpha_dt; below, the fraction
+                # shrinks with dt so that the relaxation time and the velocity kick
+                # (alpha delta dx / dt) do not grow as dt falls (FLUME-NOTES: stiff source)
+                src += pc.alpha * min(1.0, dt / pc.alpha_dt) * drho / (rho0 * dt * dt)
         rho_c = rho if pc.gradient == "symmetric" else np.full(P.n, rho0)
         A, b = assemble(nb, m, rho_c, h, role, pval, src, P.partner, off)
         x0 = P.p if ph is None else P.p - ph

@@ -98,3 +98,36 @@ def test_lean_v_cycle_is_pyamgs_preconditioner(amg):
     ref = s._ml.aspreconditioner(cycle="V") @ b
     assert len(s._A) >= 2
     assert np.abs(s._vcycle(b) - ref).max() < 1e-12 * np.abs(ref).max()
+
+
+def _density_kick(dt, alpha_dt=2e-3):
+    """Largest velocity one step gives a tank at rest whose interior patch is compressed
+    by 0.3% (the mixed source's density term alone: the hydrostatic split keeps the
+    lattice at rest otherwise)."""
+    import numpy as np
+
+    from sphflume import case as C
+    from sphflume.particles import FLUID
+    from sphflume.solver import Simulation
+    from test_case import ROOT
+    c = C.load(ROOT / "cases" / "still-water.toml",
+               ["numerics.dx=0.02", f"numerics.dt={dt}", f"pressure.alpha_dt={alpha_dt}"])
+    sim = Simulation(c)
+    P = sim.parts
+    fl = P.kind == FLUID
+    mid = P.pos[fl].mean(0)
+    patch = fl & (np.abs(P.pos - mid).max(1) < 0.1)
+    P.pos[patch] = mid + (P.pos[patch] - mid) * 0.9985
+    sim.step()
+    return float(np.abs(P.vel[fl]).max())
+
+
+def test_density_relaxation_kick_does_not_grow_as_dt_falls():
+    """FLUME-NOTES: the density source removes alpha of an error delta a step with a kick
+    of about alpha delta dx / dt, 10x larger at the paper's dt = 2e-4 than at 2e-3. Below
+    pressure.alpha_dt the fraction is alpha dt / alpha_dt, so the kick is the same at
+    dt = 2e-4 and 1e-4; with the fraction held at alpha (alpha_dt = dt) it doubles."""
+    k2, k1 = _density_kick(2e-4), _density_kick(1e-4)
+    assert abs(k1 / k2 - 1) < 0.1
+    u2, u1 = _density_kick(2e-4, 2e-4), _density_kick(1e-4, 1e-4)
+    assert u1 / u2 > 1.7
