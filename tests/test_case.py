@@ -4,9 +4,11 @@ import subprocess
 import sys
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from sphflume import case as C
+from sphflume.solver import free_surface_flags
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -97,9 +99,6 @@ def test_full_kernel_exception_is_the_mirror_beds_only():
     """The density half of the 'divergence' surface test skips full kernels (div r >= 1.8)
     only with a mirror bed (near-bed voids there); elsewhere the plain rule, since at a
     laminar free surface the exception roughened the surface (session 7, dt = 2e-4)."""
-    import numpy as np
-
-    from sphflume.solver import free_surface_flags
     lam = C.load(ROOT / "cases" / "laminar-d010.toml")
     mir = C.load(ROOT / "cases" / "mirror-d010.toml")
     assert lam.pressure.fs_interior_divergence == 3.0

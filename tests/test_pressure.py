@@ -3,9 +3,13 @@
 import numpy as np
 import pytest
 
+from sphflume import case as C
+from sphflume.particles import FLUID
 from sphflume.pressure import DIRICHLET, UNKNOWN, PPEError, PressureSolver, assemble
+from sphflume.solver import Simulation
 
 from conftest import Cloud
+from test_case import ROOT
 
 
 def _solve(n):
@@ -104,12 +108,6 @@ def _density_kick(dt, alpha_dt=2e-3):
     """Largest velocity one step gives a tank at rest whose interior patch is compressed
     by 0.3% (the mixed source's density term alone: the hydrostatic split keeps the
     lattice at rest otherwise)."""
-    import numpy as np
-
-    from sphflume import case as C
-    from sphflume.particles import FLUID
-    from sphflume.solver import Simulation
-    from test_case import ROOT
     c = C.load(ROOT / "cases" / "still-water.toml",
                ["numerics.dx=0.02", f"numerics.dt={dt}", f"pressure.alpha_dt={alpha_dt}"])
     sim = Simulation(c)
