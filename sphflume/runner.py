@@ -213,11 +213,12 @@ def run(case, out_dir=None, quiet=False, progress=True, resume=False, force=Fals
             st["particle_steps"] += sim.n_active
             sampler.maybe_sample(sim)
             if bar is not None and (sim.step_no % 10 == 0):
-                bar.n = min(sim.t, case.run.t_end)
                 a = sim.accounting()
                 bar.set_postfix_str(f"dt={dt:.2e} N={sim.n_active} ppe={sim.ppe.last_iterations} "
                                     f"in={a['particles_created']} out={a['particles_deleted']} "
-                                    f"lost={a['particles_lost']}", refresh=True)
+                                    f"lost={a['particles_lost']}", refresh=False)
+                # update() redraws at most once a mininterval (30 s into a log file)
+                bar.update(min(sim.t, case.run.t_end) - bar.n)
     except KeyboardInterrupt:
         status, reason = "interrupted", stop[0] or "Ctrl-C"
     except Exception as e:  # numerical failure: keep what we have, report it

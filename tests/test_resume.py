@@ -216,3 +216,16 @@ def test_checkpoint_between_coarse_refreshes_resumes_exactly(tmp_path):
         b.step()
         assert a.ppe.last_iterations == b.ppe.last_iterations
     assert np.array_equal(a.parts.pos, b.parts.pos) and np.array_equal(a.parts.p, b.parts.p)
+
+
+def test_progress_into_a_log_file_is_a_line_every_30_s_not_every_10_steps(tmp_path):
+    """Redirected to a file (a batch job's log), the progress bar redraws at most once in
+    its 30-s interval: a 1.5-s run of a few hundred steps writes its opening and closing
+    frames only (it wrote one every 10 steps, 445 kB an hour of run)."""
+    args = [a for a in CASE if a != "--quiet"]
+    args[args.index("run.t_end=3.0")] = "run.t_end=1.5"
+    r = _cli("run", *args, "--out", str(tmp_path / "p"))
+    assert r.returncode == 0, r.stderr
+    frames = r.stderr.count("%|")  # text mode reads tqdm's \r as a line end
+    assert frames <= 3, (frames, r.stderr[-400:])
+    assert "1.500/1.500 s" in r.stderr
