@@ -17,6 +17,29 @@ class _Parser(argparse.ArgumentParser):
         sys.exit(2)
 
 
+def _extend(d, t_end):
+    """Set run.t_end of the run in folder d to t_end (validated, later than its
+    checkpoint); returns an error message or None."""
+    import json
+
+    import numpy as np
+    import tomli_w
+    try:
+        case = load(str(d / "case.toml"), [f"run.t_end={t_end!r}"])
+    except CaseError as e:
+        return f"--t-end: {e}"
+    try:
+        with np.load(d / "checkpoint.npz") as z:
+            t = json.loads(str(z["meta"]))["sim"]["t"]
+    except (OSError, ValueError, KeyError) as e:
+        return f"resume = {str(d)!r}: unreadable checkpoint ({e})"
+    if t_end <= t + 1e-9:
+        return (f"--t-end = {t_end} s: the run's checkpoint is already at t = {t:.4g} s; "
+                "allowed: a later time")
+    (d / "case.toml").write_text(tomli_w.dumps(case.to_dict()))
+    return None
+
+
 def main(argv=None):
     ap = _Parser(prog="sphflume", description="ISPH numerical flume (Tan et al. 2015)")
     sub = ap.add_subparsers(dest="cmd", required=True)
@@ -34,6 +57,9 @@ def main(argv=None):
     rs = sub.add_parser("resume", help="continue a stopped, interrupted or killed run")
     rs.add_argument("dir", help="the run's output folder (holds case.toml, checkpoint.npz)")
     rs.add_argument("--quiet", action="store_true", help="no progress bar")
+    rs.add_argument("--t-end", type=float, default=None, metavar="SECONDS",
+                    help="run on to this simulated time (a finished run too); the profile "
+                    "is then averaged over the window before the new end")
     c = sub.add_parser("check", help="validate a case and print it fully resolved")
     c.add_argument("case")
     c.add_argument("--set", action="append", default=[], metavar="KEY=VALUE")
@@ -56,13 +82,20 @@ def main(argv=None):
             print(f"sphflume: bad input: resume = {args.dir!r}: not a run folder with a "
                   "checkpoint (needs case.toml and checkpoint.npz)", file=sys.stderr)
             return 2
-        try:
-            import json
-            if json.loads((d / "summary.json").read_text()).get("status") == "finished":
-                print(f"sphflume: {d}/ holds a finished run; nothing to resume")
-                return 0
-        except (OSError, ValueError):
-            pass  # no or unreadable summary: the checkpoint decides
+        if args.t_end is not None:
+            err = _extend(d, args.t_end)
+            if err:
+                print(f"sphflume: bad input: {err}", file=sys.stderr)
+                return 2
+        else:
+            try:
+                import json
+                if json.loads((d / "summary.json").read_text()).get("status") == "finished":
+                    print(f"sphflume: {d}/ holds a finished run; nothing to resume (pass "
+                          "--t-end to run it on)")
+                    return 0
+            except (OSError, ValueError):
+                pass  # no or unreadable summary: the checkpoint decides
         args.case, args.set, args.out, args.force = str(d / "case.toml"), [], str(d), False
         args.restart_from = None
     try:

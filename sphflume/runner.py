@@ -67,9 +67,11 @@ class ProfileSampler:
     def state(self):
         """The accumulators, for a checkpoint (JSON: floats round-trip exactly)."""
         return dict(sum=self.sum.tolist(), sum_p=self.sum_p.tolist(), n=self.n,
-                    next_t=self.next_t)
+                    next_t=self.next_t, t_start=self.t_start)
 
     def restore(self, s):
+        if abs(s.get("t_start", self.t_start) - self.t_start) > 1e-9:
+            return  # run.t_end was extended: the window moved, start its average afresh
         self.sum, self.sum_p = np.array(s["sum"]), np.array(s["sum_p"])
         self.n, self.next_t = s["n"], s["next_t"]
 
@@ -230,6 +232,8 @@ def run(case, out_dir=None, quiet=False, progress=True, resume=False, force=Fals
             bar.n = min(sim.t, case.run.t_end)
             bar.close()
     wall = wall_before + time.perf_counter() - t0
+    if status != "failed":
+        save_checkpoint()  # the end state, so `resume --t-end` goes on from here
     if case.output.vtu and status != "failed":
         snapshot()
     elif status == "failed":

@@ -218,6 +218,25 @@ def test_checkpoint_between_coarse_refreshes_resumes_exactly(tmp_path):
     assert np.array_equal(a.parts.pos, b.parts.pos) and np.array_equal(a.parts.p, b.parts.p)
 
 
+def test_a_finished_run_goes_on_with_t_end(reference, tmp_path):
+    """`resume DIR --t-end T` runs a finished run on: the state at T is the uninterrupted
+    run's, and the profile is averaged over the window before the new end (not mixed with
+    the old window's samples); an earlier T is bad input."""
+    d = tmp_path / "short"
+    args = list(CASE)
+    args[args.index("run.t_end=3.0")] = "run.t_end=1.5"
+    assert _cli("run", *args, "--out", str(d)).returncode == 0
+    r = _cli("resume", str(d), "--t-end", "1.0")
+    assert r.returncode == 2 and "--t-end = 1.0 s" in r.stderr and "Traceback" not in r.stderr
+    r = _cli("resume", str(d), "--t-end", "3.0", "--quiet")
+    assert r.returncode == 0, r.stderr
+    s = json.loads((d / "summary.json").read_text())
+    assert s["status"] == "finished" and s["t_end_s"] > 3.0 - 1e-6
+    assert s["state_digest"] == reference["state_digest"]
+    assert s["profile_l2_error"] == reference["profile_l2_error"]
+    assert "t_end = 3.0" in (d / "case.toml").read_text()
+
+
 def test_progress_into_a_log_file_is_a_line_every_30_s_not_every_10_steps(tmp_path):
     """Redirected to a file (a batch job's log), the progress bar redraws at most once in
     its 30-s interval: a 1.5-s run of a few hundred steps writes its opening and closing
