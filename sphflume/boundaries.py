@@ -5,7 +5,7 @@ import numpy as np
 from numba import njit, prange
 
 from . import operators as op
-from .case import KAPPA, LOG_B, developed_shape
+from .case import KAPPA, LOG_B
 from .particles import FLUID, INFLOW_DUMMY, INFLOW_WALL, INLET, MIRROR, OUTFLOW
 
 
@@ -63,7 +63,7 @@ class Piston:
         n = self.front.size
         self.row_index = self.front[:, None] + n * np.arange(3)[None, :]
         eta = (np.arange(n) + 0.5) / n
-        shape = (developed_shape(eta) if case.flow.inflow_profile == "developed"
+        shape = (case.developed_shape(eta) if case.flow.inflow_profile == "developed"
                  else np.ones(n))
         self.row_shape = shape / shape.mean()  # the discharge stays U_feed d exactly
         self.yb = np.interp(0.0, info["poly"][:, 0], info["poly"][:, 1])

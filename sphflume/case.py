@@ -82,8 +82,10 @@ class Flow:
                    choices=("plug", "rest", "developed"))
     inflow_profile: str = F("uniform", "velocity profile fed at the inlet: 'uniform' (U_feed at "
                             "every depth, the paper; the flow must develop) or 'developed' (the "
-                            "eq. (20) shape 1.5 U_feed (2 y/d - (y/d)^2), same discharge; needs "
-                            "inflow.treatment = 'buffer')", choices=("uniform", "developed"))
+                            "eq. (20) shape 1.5 U_feed (2 y/d - (y/d)^2) or, with a turbulence "
+                            "model, the smooth-wall log law u* (ln(y u*/nu)/kappa + B), "
+                            "u* = sqrt(g d S0); same discharge; needs inflow.treatment = "
+                            "'buffer')", choices=("uniform", "developed"))
     ramp_time: float = F(1.0, "piston ramp from rest to U_feed when start = 'rest'", "s", lo=0.0)
     jitter: float = F(0.0, "random displacement of the initial fluid particles, as a fraction "
                       "of dx (a robustness test: the run must settle); fixed seed", "dx", lo=0.0,
@@ -320,6 +322,17 @@ class Case:
     def u_star(self):
         """Shear velocity of uniform flow, u* = sqrt(g d S0)."""
         return math.sqrt(max(self.fluid.gravity * self.flow.depth * self.flume.slope, 0.0))
+
+    def developed_shape(self, eta):
+        """u / U_mean of the developed flow at eta = y/d, for the 'developed' inflow and
+        start: eq. (20) (laminar) or, with a turbulence model, the smooth-wall log law
+        (u+ = y+ below y+ = 11.1) with u* = sqrt(g d S0), over its depth mean."""
+        if not self.turbulent:
+            return developed_shape(eta)
+        d, us, nu = self.flow.depth, self.u_star, self.fluid.nu
+        yp = np.clip(eta, 1e-12, 1.0) * d * us / nu
+        u = np.maximum(np.minimum(yp, np.log(yp) / KAPPA + LOG_B), 0.0)
+        return u / (log_law_mean(d, us, nu) / us)
 
     def development_length(self, u_mean):
         """Estimated development length from a uniform inflow: laminar (Durst et al.

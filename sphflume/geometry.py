@@ -13,7 +13,6 @@ at y = -dx/2).
 import numpy as np
 from scipy.spatial import cKDTree
 
-from .case import developed_shape
 from .particles import DUMMY, FLUID, INFLOW_DUMMY, INFLOW_WALL, INLET, OUTFLOW, WALL, Particles
 
 
@@ -141,7 +140,7 @@ def build(case):
             v = np.zeros_like(sel)
             v[:, 0] = u0
             if case.flow.start == "developed":
-                v[:, 0] *= developed_shape((sel[:, 1] - bed_height(poly, sel[:, 0])) / depth)
+                v[:, 0] *= case.developed_shape((sel[:, 1] - bed_height(poly, sel[:, 0])) / depth)
             parts.append(sel, v, k, rho0=case.fluid.rho0)
     if piston is not None:
         parts.vel[piston["start"]:piston["stop"], 0] = u0

@@ -190,3 +190,27 @@ def test_surface_filter_of_u_keeps_a_shear_and_damps_the_particle_scale():
     wave = 0.01 * np.cos(2 * np.pi * x / (3 * dx))
     vel = filtered(0.5 + wave)
     assert np.abs(vel[mid, 0] - 0.5).max() < 0.55 * 0.01
+
+
+def test_developed_turbulent_inflow_is_the_log_law():
+    """With a turbulence model the 'developed' inflow and start carry the smooth-wall log
+    law with u* = sqrt(g d S0) (the equilibrium the bed treatments are compared against),
+    at the feed discharge; at the default feed velocity (the log law's depth mean) the
+    rows carry the log law itself."""
+    from sphflume.analysis import log_law_profile
+    c = channel_case({"numerics": {"dx": 0.0125}, "inflow": {"treatment": "buffer"},
+                      "fluid": {"nu": 1e-6}, "flume": {"slope": 1e-3},
+                      "turbulence": {"model": "sps"}},
+                     flow={"inflow_profile": "developed", "start": "developed"})
+    sim = Simulation(c)
+    shape = sim.piston.row_shape
+    n = shape.size
+    assert abs(shape.mean() - 1.0) < 1e-12
+    y = (np.arange(n) + 0.5) / n * c.flow.depth
+    ref = log_law_profile(y, c.u_star, c.fluid.nu, C.KAPPA, C.LOG_B)
+    assert np.allclose(shape / shape[-1], ref / ref[-1], rtol=1e-12)
+    assert np.allclose(c.flow.feed_velocity * shape, ref, rtol=0.01)  # row mean vs depth mean
+    f = sim.parts.kind == FLUID
+    u, yf = sim.parts.vel[f, 0], sim.parts.pos[f, 1]
+    assert np.allclose(u, log_law_profile(yf, c.u_star, c.fluid.nu, C.KAPPA, C.LOG_B),
+                       rtol=0.01)
