@@ -1,4 +1,5 @@
-"""A shortened turbulent flume (cases/turbulent-d010.toml, 1 m at dx = 0.0125, 0.5 s):
+"""A shortened turbulent flume (cases/turbulent-d010.toml, 1 m at dx = 0.0125, 0.5 s, from
+the paper's plug):
 the SPS term and the mirror bed each leave a mark that a switched-off model cannot."""
 
 import pytest
@@ -15,7 +16,10 @@ DX = 0.0125
 
 def _near_bed_u(*over):
     c = C.load(ROOT / "cases" / "turbulent-d010.toml",
-               [f"numerics.dx={DX}", "flume.length=1.0", f"flow.feed_velocity={U_FEED}", *over])
+               [f"numerics.dx={DX}", "flume.length=1.0", f"flow.feed_velocity={U_FEED}",
+                # the paper's plug from the piston: every bed's drag marks the same plug
+                "inflow.treatment=piston", "flow.inflow_profile=uniform", "flow.start=plug",
+                *over])
     sim = Simulation(c)
     while sim.t < 0.5 - 1e-9:
         sim.step()
