@@ -329,10 +329,10 @@ class Case:
         (u+ = y+ below y+ = 11.1) with u* = sqrt(g d S0), over its depth mean."""
         if not self.turbulent:
             return developed_shape(eta)
+        from .analysis import log_law_profile  # numba-backed module: not at case import
         d, us, nu = self.flow.depth, self.u_star, self.fluid.nu
-        yp = np.clip(eta, 1e-12, 1.0) * d * us / nu
-        u = np.maximum(np.minimum(yp, np.log(yp) / KAPPA + LOG_B), 0.0)
-        return u / (log_law_mean(d, us, nu) / us)
+        u = log_law_profile(np.clip(eta, 0.0, 1.0) * d, us, nu, KAPPA, LOG_B)
+        return u / log_law_mean(d, us, nu)
 
     def development_length(self, u_mean):
         """Estimated development length from a uniform inflow: laminar (Durst et al.

@@ -66,12 +66,23 @@ def save(path, sim, runner_state):
     output.atomic_write(path, w, ".npz")
 
 
+def _meta(z):
+    meta = json.loads(str(z["meta"]))
+    if meta.get("format") != FORMAT:
+        raise ValueError(f"checkpoint format {meta.get('format')} is not {FORMAT}")
+    return meta
+
+
+def time_of(path):
+    """Simulated time (s) of the state a checkpoint holds."""
+    with np.load(path, allow_pickle=False) as z:
+        return float(_meta(z)["sim"]["t"])
+
+
 def load(path, sim):
     """Restore a Simulation built from the same case; returns the runner state."""
     with np.load(path, allow_pickle=False) as z:
-        meta = json.loads(str(z["meta"]))
-        if meta.get("format") != FORMAT:
-            raise ValueError(f"checkpoint format {meta.get('format')} is not {FORMAT}")
+        meta = _meta(z)
         P = sim.parts
         for k in ARRAYS:
             setattr(P, k, z[k].copy())

@@ -20,23 +20,21 @@ class _Parser(argparse.ArgumentParser):
 def _extend(d, t_end):
     """Set run.t_end of the run in folder d to t_end (validated, later than its
     checkpoint); returns an error message or None."""
-    import json
-
-    import numpy as np
     import tomli_w
+
+    from . import checkpoint, output
     try:
         case = load(str(d / "case.toml"), [f"run.t_end={t_end!r}"])
     except CaseError as e:
         return f"--t-end: {e}"
     try:
-        with np.load(d / "checkpoint.npz") as z:
-            t = json.loads(str(z["meta"]))["sim"]["t"]
+        t = checkpoint.time_of(d / "checkpoint.npz")
     except (OSError, ValueError, KeyError) as e:
         return f"resume = {str(d)!r}: unreadable checkpoint ({e})"
     if t_end <= t + 1e-9:
         return (f"--t-end = {t_end} s: the run's checkpoint is already at t = {t:.4g} s; "
                 "allowed: a later time")
-    (d / "case.toml").write_text(tomli_w.dumps(case.to_dict()))
+    output.write_text(d / "case.toml", tomli_w.dumps(case.to_dict()))  # atomic, as the runner's
     return None
 
 
