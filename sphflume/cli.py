@@ -1,5 +1,6 @@
 """Command line: `sphflume run CASE [--set K=V]... [--out DIR] [--force] [--restart-from CKPT]`,
-`sphflume resume DIR`, `sphflume check CASE`, `sphflume fields`, `sphflume windows DIR`.
+`sphflume resume DIR`, `sphflume check CASE`, `sphflume fields`, `sphflume windows DIR`,
+`sphflume budget DIR`.
 
 Exit codes: 0 finished, 2 bad input, 3 numerical failure, 130 interrupted.
 """
@@ -66,6 +67,15 @@ def main(argv=None):
                         "(from its snapshots), against the references: is it steady?")
     wn.add_argument("dir", help="the run's output folder")
     wn.add_argument("--window", type=float, default=5.0, help="window length in s (default 5)")
+    bu = sub.add_parser("budget", help="a run's shear-stress budget upstream of the section "
+                        "(from its snapshots): the stress the flow carries against what a "
+                        "uniform flow needs")
+    bu.add_argument("dir", help="the run's output folder")
+    bu.add_argument("--t0", type=float, default=None, metavar="SECONDS",
+                    help="first snapshot time (default: the averaging window before the last)")
+    bu.add_argument("--reach", type=float, default=0.5, metavar="METRES",
+                    help="length upstream of the section the particles are taken from "
+                    "(default 0.5)")
     args = ap.parse_args(argv)
 
     if args.cmd == "fields":
@@ -73,6 +83,8 @@ def main(argv=None):
         return 0
     if args.cmd == "windows":
         return _windows(args.dir, args.window)
+    if args.cmd == "budget":
+        return _budget(args.dir, args.t0, args.reach)
     if args.cmd == "resume":
         from pathlib import Path
         d = Path(args.dir)
@@ -141,12 +153,44 @@ def main(argv=None):
     return 0
 
 
-def _windows(run_dir, window):
+def _run_folder(cmd, run_dir):
+    """The run folder, or None after a one-line error."""
     from pathlib import Path
     d = Path(run_dir)
     if not (d / "case.toml").is_file() or not (d / "snapshots").is_dir():
-        print(f"sphflume: bad input: windows = {run_dir!r}: not a run folder (needs case.toml "
+        print(f"sphflume: bad input: {cmd} = {run_dir!r}: not a run folder (needs case.toml "
               "and snapshots/)", file=sys.stderr)
+        return None
+    return d
+
+
+def _budget(run_dir, t0, reach):
+    d = _run_folder("budget", run_dir)
+    if d is None:
+        return 2
+    from .runner import stress_budget
+    try:
+        b, meta = stress_budget(d, t0, reach)
+    except (CaseError, ValueError) as e:
+        print(f"sphflume: bad input: {e}", file=sys.stderr)
+        return 2
+    print(f"shear stress per unit density (m^2/s^2) over x = {meta['x0']:g}-{meta['x1']:g} m, "
+          f"t = {meta['t0']:.3g}-{meta['t1']:.3g} s ({meta['snapshots']} snapshots)")
+    print(f"{'y (m)':>8} {'u (m/s)':>8} {'reynolds':>10} {'sps':>10} {'viscous':>10} "
+          f"{'total':>10} {'uniform':>10}")
+    n = b["y"].size
+    for i in range(0, n, max(1, n // 20)):
+        print(f"{b['y'][i]:8.4f} {b['u'][i]:8.4f} {b['reynolds'][i]:10.3e} {b['sps'][i]:10.3e} "
+              f"{b['viscous'][i]:10.3e} {b['total'][i]:10.3e} {b['uniform'][i]:10.3e}")
+    print(f"the flow carries {100 * meta['carried_fraction']:.1f}% of the uniform flow's shear "
+          "stress g S0 (d - y) away from the bed and the surface (100%: uniform)")
+    print(f"sphflume: written {d}/stress_budget.csv")
+    return 0
+
+
+def _windows(run_dir, window):
+    d = _run_folder("windows", run_dir)
+    if d is None:
         return 2
     from .runner import window_profiles
     try:

@@ -395,3 +395,56 @@ def window_profiles(run_dir, window):
         output.write_text(d / "profile_windows.csv", ",".join(keys) + "\n" + "".join(
             ",".join(f"{r[k]:.6g}" for k in keys) + "\n" for r in rows))
     return rows
+
+
+def stress_budget(run_dir, t0=None, reach=0.5):
+    """The shear-stress budget (analysis.shear_stress_budget) of a channel run from its
+    snapshots at t >= t0 (default: the averaging window before the last snapshot), over
+    the fluid particles of the reach [section - reach, section] (a locally flat bed is
+    assumed there; heights are taken above the bed line). Writes RUN/stress_budget.csv;
+    returns (budget dict, meta dict with the window, the sample count and the carried
+    fraction)."""
+    from .case import load
+    from .geometry import build
+    d = Path(run_dir)
+    case = load(d / "case.toml")
+    if case.flume.type != "channel":
+        raise ValueError(f"{d}: a {case.flume.type} has no channel profile")
+    if not reach > 0:
+        raise ValueError(f"--reach = {reach!r}: must be > 0 m")
+    _, info = build(case)
+    x1 = case.output.section
+    x0 = max(x1 - reach, 0.0)
+    files = []
+    for f in sorted((d / "snapshots").glob("step_*.npz")):
+        with np.load(f) as s:
+            files.append((float(s["t"]), f))
+    files = [(t, f) for t, f in files if t > 0]
+    if not files:
+        raise ValueError(f"{d}/snapshots holds no snapshot after t = 0")
+    t_last = files[-1][0]
+    if t0 is None:
+        t0 = t_last - case.output.average_window - 0.5 * case.output.interval
+    files = [(t, f) for t, f in files if t >= t0 - 1e-9]
+    if not files:
+        raise ValueError(f"--t0 = {t0}: no snapshot at or after it (last at t = {t_last:.4g} s)")
+    poly = info["poly"]
+    ys, us, vs, nts = [], [], [], []
+    for _, f in files:
+        with np.load(f) as s:
+            pos, vel, kind = s["pos"], s["vel"], s["kind"]
+            nut = s["eddy_viscosity"] if "eddy_viscosity" in s.files else np.zeros(len(kind))
+        sel = (kind == FLUID) & (pos[:, 0] >= x0) & (pos[:, 0] <= x1)
+        ys.append(pos[sel, 1] - np.interp(pos[sel, 0], poly[:, 0], poly[:, 1]))
+        us.append(vel[sel, 0])
+        vs.append(vel[sel, 1])
+        nts.append(nut[sel])
+    depth, dx = info["depth"], case.numerics.dx
+    b = analysis.shear_stress_budget(np.concatenate(ys), np.concatenate(us), np.concatenate(vs),
+                                     np.concatenate(nts), depth, dx, case.fluid.nu, case.gvec[0])
+    keys = ["y", "samples", "u", "nu_t", "reynolds", "sps", "viscous", "total", "uniform"]
+    output.write_text(d / "stress_budget.csv", ",".join(keys) + "\n" + "".join(
+        ",".join(f"{b[k][i]:.6g}" for k in keys) + "\n" for i in range(b["y"].size)))
+    meta = dict(t0=files[0][0], t1=files[-1][0], snapshots=len(files), x0=x0, x1=x1,
+                carried_fraction=analysis.carried_fraction(b, case.h, depth))
+    return b, meta

@@ -54,3 +54,29 @@ def test_log_law_and_its_power_law_index():
         y = (np.arange(int(round(d / 0.005))) + 0.5) * 0.005
         m, _ = analysis.fit_power_law(y, analysis.log_law_profile(y, ustar, nu), d)
         assert 8.0 < m < 9.5
+
+
+def test_shear_stress_budget_of_a_sampled_shear_flow():
+    """Samples of u = U(y) + a xi, v = -b xi (xi of unit variance): the budget returns
+    the resolved Reynolds stress -<u'v'> = a b, the viscous nu0 dU/dy and the eddy
+    <nu_T> dU/dy of the parabola, and the uniform flow's g S0 (d - y)."""
+    rng = np.random.default_rng(3)
+    d, dx, nu, nut, gs, a, b = 0.1, 0.005, 1e-4, 2e-5, 0.004, 0.02, 0.01
+    y = rng.uniform(0, d, 400_000)
+    xi = rng.standard_normal(y.size)
+    U = lambda y: 3.0 * (y / d - 0.5 * (y / d) ** 2)  # noqa: E731
+    u, v = U(y) + a * xi, -b * xi
+    bud = analysis.shear_stress_budget(y, u, v, np.full(y.size, nut), d, dx, nu, gs)
+    yc = bud["y"]
+    np.testing.assert_allclose(yc, (np.arange(20) + 0.5) * dx)
+    np.testing.assert_allclose(bud["reynolds"], a * b, rtol=0.05)
+    dudy = 3.0 / d * (1 - yc / d)
+    inner = slice(1, -1)  # the one-sided end differences of the bin means are first order
+    np.testing.assert_allclose(bud["viscous"][inner], nu * dudy[inner], rtol=0.05)
+    np.testing.assert_allclose(bud["sps"][inner], nut * dudy[inner], rtol=0.05)
+    np.testing.assert_allclose(bud["uniform"], gs * (d - yc))
+    np.testing.assert_allclose(bud["total"], bud["reynolds"] + bud["sps"] + bud["viscous"])
+    f = analysis.carried_fraction(bud, 1.2 * dx, d)
+    core = (yc > 2.4 * dx) & (yc < d - 2.4 * dx)
+    exact = a * b + (nu + nut) * dudy
+    assert f == pytest.approx(exact[core].sum() / (gs * (d - yc))[core].sum(), rel=0.03)

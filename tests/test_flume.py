@@ -70,3 +70,21 @@ def test_windows_judge_the_development(flume, capsys):
     assert "L2" in capsys.readouterr().out
     assert main(["windows", str(out), "--window", "0"]) == 2
     assert main(["windows", str(out / "nothing")]) == 2
+
+
+def test_budget_of_the_laminar_flume(flume, capsys):
+    """`sphflume budget DIR`: the laminar flume's stress is nu0 dU/dy; the resolved
+    fluctuations carry next to nothing; bad input exits 2."""
+    from sphflume.cli import main
+    s, out, c = flume
+    assert main(["budget", str(out), "--reach", "0.4"]) == 0
+    b = np.genfromtxt(out / "stress_budget.csv", delimiter=",", names=True)
+    assert b.size == 8 and np.all(b["samples"] > 0)
+    np.testing.assert_allclose(b["uniform"], c.gvec[0] * (0.1 - b["y"]))
+    core = slice(2, -2)
+    assert abs(b["reynolds"][core].sum()) < 0.05 * b["viscous"][core].sum()
+    assert np.all(b["sps"] == 0)
+    assert "uniform flow's shear" in capsys.readouterr().out
+    assert main(["budget", str(out), "--reach", "-1"]) == 2
+    assert main(["budget", str(out), "--t0", "99"]) == 2
+    assert main(["budget", str(out / "nothing")]) == 2
