@@ -209,8 +209,11 @@ class Bed:
 
 @dataclass(frozen=True)
 class Turbulence:
-    model: str = F("none", "'none' (laminar: nu0 only) or 'sps' (sub-particle-scale stress, Gotoh "
-                   "et al. 2001, eqs. 3, 4, 17)", choices=("none", "sps"))
+    model: str = F("none", "'none' (laminar: nu0 only), 'sps' (sub-particle-scale stress, Gotoh "
+                   "et al. 2001, eqs. 3, 4, 17) or 'mixing-length' (the same stress with nu_T = "
+                   "l^2 |S|, l = kappa y (1 - y/d)^(1/2) with van Driest damping: an eddy "
+                   "viscosity that carries a uniform flow's shear stress; cs and ci unused)",
+                   choices=("none", "sps", "mixing-length"))
     cs: float = F(0.1, "Smagorinsky constant Cs of eq. (4), nu_T = (Cs dx)^2 |S|", "-", lo=0.0,
                   hi=1.0)
     ci: float = F(0.0066, "Yoshizawa constant C_I of the SPS kinetic energy k = C_I dx^2 |S|^2 "

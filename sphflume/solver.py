@@ -16,7 +16,8 @@ import numpy as np
 from . import operators as op
 from . import turbulence
 from .boundaries import MirrorBed, Outflow, Piston, wall_shear_acceleration
-from .geometry import build
+from .case import KAPPA
+from .geometry import build, distance_to_polyline
 from .kernel import w
 from .neighbours import at_positions, find_neighbours
 from .particles import DUMMY, FLUID, INFLOW_DUMMY, INLET, MIRROR, OUTFLOW, PARKED
@@ -322,7 +323,14 @@ class Simulation:
         G[dum] = G[P.partner[dum]]
         if self.mirror is not None:
             self.mirror.reflect_gradient(G)
-        T, self.nu_t = turbulence.sps_stress(G, (tc.cs * self.dx) ** 2, tc.ci * self.dx ** 2)
+        if tc.model == "mixing-length":
+            c = self.case
+            y = distance_to_polyline(P.pos, self.info["poly"])
+            lm = turbulence.mixing_length(y, c.flow.depth, c.u_star, c.fluid.nu, KAPPA)
+            lm[dum] = lm[P.partner[dum]]  # as their gradient: the wall's
+            T, self.nu_t = turbulence.mixing_length_stress(G, lm)
+        else:
+            T, self.nu_t = turbulence.sps_stress(G, (tc.cs * self.dx) ** 2, tc.ci * self.dx ** 2)
         return T
 
     def point_fields(self):

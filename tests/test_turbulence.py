@@ -81,3 +81,22 @@ def test_sps_is_zero_or_not_in_the_predictor(model):
         assert sim.nu_t.max() > 0 and "eddy_viscosity" in sim.point_fields()
     else:
         assert sim.nu_t.max() == 0 and sim.point_fields() == {}
+
+
+def test_mixing_length_carries_the_uniform_flow_stress():
+    """Fed the log law's gradient du/dy = u*/(kappa y), nu_T = l^2 |S| with
+    l = kappa y (1 - y/d)^(1/2) gives tau_xy/rho = u*^2 (1 - y/d) (the uniform flow's
+    stress) times van Driest's damping squared, which is 1 clear of the sublayer."""
+    d, us, nu, kappa = 0.1, 0.025, 1e-6, 0.41
+    y = np.linspace(0.001, 0.099, 50)
+    lm = turbulence.mixing_length(y, d, us, nu, kappa)
+    G = np.zeros((y.size, 4))
+    G[:, 1] = us / (kappa * y)
+    T, nut = turbulence.mixing_length_stress(G, lm)
+    damp = 1 - np.exp(-y * us / (nu * 26.0))
+    np.testing.assert_allclose(T[:, 1], us ** 2 * (1 - y / d) * damp ** 2, rtol=1e-10)
+    assert damp.min() > 0.6  # y+ >= 25 here: the damping is a correction
+    np.testing.assert_allclose(nut, kappa * us * y * (1 - y / d) * damp ** 2, rtol=1e-10)
+    # no length at the bed, at the surface and above it
+    np.testing.assert_array_equal(turbulence.mixing_length(np.array([0.0, d, 1.5 * d]), d, us,
+                                                           nu, kappa), 0.0)

@@ -78,3 +78,37 @@ def test_noslip_mirror_bed_does_not_pump_the_first_row(runs):
     u_mirror, _ = runs["mirror"]
     assert sim.mirror is not None and sim.mirror.noslip
     assert u_ns - u_mirror < 0.005
+
+
+@pytest.fixture(scope="module")
+def budgets(tmp_path_factory):
+    """The log-law-fed mirror flume (cases/mirror-d010.toml) at dx = 0.0125, 1 m, 2 s,
+    with the particle-scale SPS and with the mixing length; the shear-stress budget over
+    0.3-0.8 m from the snapshots at 1-2 s."""
+    from sphflume.runner import run, stress_budget
+    out = {}
+    for model in ("sps", "mixing-length"):
+        d = tmp_path_factory.mktemp(model)
+        c = C.load(ROOT / "cases" / "mirror-d010.toml",
+                   [f"numerics.dx={DX}", "flume.length=1.0", "output.section=0.8", "run.t_end=2",
+                    "output.average_window=1", "output.interval=0.5",
+                    f"turbulence.model={model}"])
+        run(c, d, quiet=True)
+        out[model] = stress_budget(d, t0=1.0, reach=0.5)
+    return out
+
+
+def test_mixing_length_carries_the_uniform_flow_stress(budgets):
+    """A uniform flow carries g S0 (d - y) at every height. The SPS of eq. (4), whose
+    length is the particle's Cs dx, carries a small share of it (dx = 0.005: 0.5%,
+    `sphflume budget`), so the flow away from the bed feels no bed and accelerates;
+    the mixing length carries most of it (measured: SPS 2.8%, mixing length 83%)."""
+    f_sps = budgets["sps"][1]["carried_fraction"]
+    f_ml = budgets["mixing-length"][1]["carried_fraction"]
+    assert f_sps < 0.3, f_sps
+    assert 0.6 < f_ml < 1.4, f_ml
+    b = budgets["mixing-length"][0]
+    # the eddy term carries it, not the resolved fluctuations or nu0
+    core = slice(2, -2)
+    assert b["sps"][core].sum() > 5 * abs(b["reynolds"][core].sum())
+    assert b["sps"][core].sum() > 20 * b["viscous"][core].sum()
