@@ -341,20 +341,26 @@ def _finish(case, sim, sampler, out, wall, particle_steps):
     return s
 
 
-def window_profiles(run_dir, window):
-    """The section profile averaged over consecutive time windows of `window` seconds,
-    from a run's snapshots (the runner's MLS interpolation at the same points), each
-    against the case's references: how a user judges that a run has become steady.
-    Returns the rows (dicts) and writes them to RUN/profile_windows.csv."""
+def _channel_run(run_dir, option, value, unit):
+    """(folder, case, geometry info) of a channel run's folder; `option` = value must be
+    > 0 (a ValueError naming it otherwise)."""
     from .case import load
     from .geometry import build
     d = Path(run_dir)
     case = load(d / "case.toml")
     if case.flume.type != "channel":
         raise ValueError(f"{d}: a {case.flume.type} has no channel profile")
-    if not window > 0:
-        raise ValueError(f"--window = {window!r}: must be > 0 s")
-    _, info = build(case)
+    if not value > 0:
+        raise ValueError(f"{option} = {value!r}: must be > 0 {unit}")
+    return d, case, build(case)[1]
+
+
+def window_profiles(run_dir, window):
+    """The section profile averaged over consecutive time windows of `window` seconds,
+    from a run's snapshots (the runner's MLS interpolation at the same points), each
+    against the case's references: how a user judges that a run has become steady.
+    Returns the rows (dicts) and writes them to RUN/profile_windows.csv."""
+    d, case, info = _channel_run(run_dir, "--window", window, "s")
     sampler = ProfileSampler(case, info)
     y, depth = sampler.y, info["depth"]
     bins = {}
@@ -404,15 +410,7 @@ def stress_budget(run_dir, t0=None, reach=0.5):
     assumed there; heights are taken above the bed line). Writes RUN/stress_budget.csv;
     returns (budget dict, meta dict with the window, the sample count and the carried
     fraction)."""
-    from .case import load
-    from .geometry import build
-    d = Path(run_dir)
-    case = load(d / "case.toml")
-    if case.flume.type != "channel":
-        raise ValueError(f"{d}: a {case.flume.type} has no channel profile")
-    if not reach > 0:
-        raise ValueError(f"--reach = {reach!r}: must be > 0 m")
-    _, info = build(case)
+    d, case, info = _channel_run(run_dir, "--reach", reach, "m")
     x1 = case.output.section
     x0 = max(x1 - reach, 0.0)
     files = []
