@@ -321,6 +321,11 @@ def _finish(case, sim, sampler, out, wall, particle_steps):
         output.write_profile_csv(out / "profile.csv", y, u, u_ref, extra)
         output.plot_profile(out / "profile.png", y, u, u_ref, title, plots,
                             "eq. (21), m = 6" if case.turbulent else "eq. (20)")
+        if case.flume.slope > 0:
+            try:  # the averaging window's snapshots, as `sphflume budget` reads them
+                s["shear_stress_carried"] = round(stress_budget(out)[1]["carried_fraction"], 4)
+            except ValueError:  # no snapshot in the window: no budget
+                pass
     else:
         g = abs(sim.gy)
         p_ref = analysis.hydrostatic(sampler.points[:, 1], sim.info["surface"], case.fluid.rho0, g)

@@ -85,6 +85,11 @@ def test_budget_of_the_laminar_flume(flume, capsys):
     assert abs(b["reynolds"][core].sum()) < 0.05 * b["viscous"][core].sum()
     assert np.all(b["sps"] == 0)
     assert "uniform flow's shear" in capsys.readouterr().out
+    # the summary's share is the default budget's (0.5 m reach, last window); developing
+    # from the plug the flume carries less than a uniform flow (measured 41% at 4 s)
+    from sphflume.runner import stress_budget
+    assert s["shear_stress_carried"] == round(stress_budget(out)[1]["carried_fraction"], 4)
+    assert 0.1 < s["shear_stress_carried"] < 0.9
     assert main(["budget", str(out), "--reach", "-1"]) == 2
     assert main(["budget", str(out), "--t0", "99"]) == 2
     assert main(["budget", str(out / "nothing")]) == 2
