@@ -323,7 +323,7 @@ def _finish(case, sim, sampler, out, wall, particle_steps):
                             "eq. (21), m = 6" if case.turbulent else "eq. (20)")
         if case.flume.slope > 0:
             try:  # the averaging window's snapshots, as `sphflume budget` reads them
-                s["shear_stress_carried"] = round(stress_budget(out)[1]["carried_fraction"], 4)
+                s["shear_stress_carried"] = round(stress_budget(out, case=case, info=sim.info)[1]["carried_fraction"], 4)
             except ValueError:  # no snapshot in the window: no budget
                 pass
     else:
@@ -408,14 +408,18 @@ def window_profiles(run_dir, window):
     return rows
 
 
-def stress_budget(run_dir, t0=None, reach=0.5):
+def stress_budget(run_dir, t0=None, reach=0.5, case=None, info=None):
     """The shear-stress budget (analysis.shear_stress_budget) of a channel run from its
     snapshots at t >= t0 (default: the averaging window before the last snapshot), over
     the fluid particles of the reach [section - reach, section] (a locally flat bed is
     assumed there; heights are taken above the bed line). Writes RUN/stress_budget.csv;
     returns (budget dict, meta dict with the window, the sample count and the carried
-    fraction)."""
-    d, case, info = _channel_run(run_dir, "--reach", reach, "m")
+    fraction). A finished simulation passes its own case and geometry info, so that the
+    folder's case.toml is not reloaded and the geometry not rebuilt."""
+    if case is None or info is None:
+        d, case, info = _channel_run(run_dir, "--reach", reach, "m")
+    else:
+        d = Path(run_dir)
     x1 = case.output.section
     x0 = max(x1 - reach, 0.0)
     files = []
