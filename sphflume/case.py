@@ -596,6 +596,14 @@ def warnings_for(c):
                        f"fluid reaches the section (x = {c.output.section:g} m at "
                        f"{c.flow.feed_velocity:.3g} m/s: {transit:.1f} s); the profile is "
                        "the initial fill's")
+    if c.turbulence.model == "mixing-length" and c.bed.treatment == "dummy":
+        # the first row's l^2 |S|, its |S| taken against the no-slip wall's zero velocity,
+        # becomes the bed stress (session 10, turbulent-d010: the flow carried 200% of
+        # g S0 (d - y) and the flume filled up); the mirror's wall function sets u*^2
+        out.append("turbulence.model = 'mixing-length' over bed.treatment = 'dummy': the "
+                   "closure's stress at the first row acts on the no-slip wall and drags "
+                   "the flow (measured: 2x the uniform flow's shear stress, the depth "
+                   "rising); use bed.treatment = 'mirror' with bed.wall_function = 'log-law'")
     return out
 
 

@@ -109,3 +109,11 @@ def test_full_kernel_exception_is_the_mirror_beds_only():
     rho = np.array([990.0, 940.0, 940.0, 940.0, 990.0])
     assert free_surface_flags(divr, rho, 1000.0, lam.pressure).tolist() == [1, 1, 1, 1, 0]
     assert free_surface_flags(divr, rho, 1000.0, mir.pressure).tolist() == [1, 1, 0, 0, 0]
+
+
+def test_mixing_length_over_the_fixed_wall_warns():
+    """The mixing length's first-row stress over a no-slip wall over-drags the flow (session
+    10): a warning names the combination and the remedy; the shipped mirror case gets none."""
+    c = C.load(ROOT / "cases" / "turbulent-d010.toml", ["turbulence.model=mixing-length"])
+    assert any("bed.treatment = 'mirror'" in w for w in C.warnings_for(c))
+    assert not any("mixing-length" in w for w in C.warnings_for(C.load(ROOT / "cases" / "loglaw-d010.toml")))
