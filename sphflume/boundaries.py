@@ -60,6 +60,7 @@ class Piston:
         self.rho0 = case.fluid.rho0
         self.created = 0
         self.buffer = case.inflow.treatment == "buffer"
+        self.hydrostatic = case.inflow.buffer_pressure == "hydrostatic"
         n = self.front.size
         self.row_index = self.front[:, None] + n * np.arange(3)[None, :]
         eta = (np.arange(n) + 0.5) / n
@@ -106,7 +107,12 @@ class Piston:
 
     def prescribe_pressure(self, parts, p_hydro, h):
         """Inlet buffer pressure: P_h plus, row by row, the mean P' = P - P_h of the
-        fluid within 2h downstream of the inlet (zero normal gradient of P')."""
+        fluid within 2h downstream of the inlet (zero normal gradient of P'), or P_h alone
+        (inflow.buffer_pressure = 'hydrostatic'). The zero-gradient copy lags the fluid by
+        a step; at d = 0.4 m, dx = 0.005, dt = 2e-3 that feedback grows (README)."""
+        if self.hydrostatic:
+            parts.p[self.sl] = p_hydro[self.sl]
+            return
         x, y = parts.pos[:, 0], parts.pos[:, 1]
         up = (parts.kind == FLUID) & (x < self.x_melt + 2 * h)
         if not up.any():
