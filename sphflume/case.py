@@ -225,7 +225,7 @@ class Inflow:
     treatment: str = F("piston", "'piston': the paper's melting piston, a wall column and two "
                        "dummy columns standing extra_rows above the water; 'buffer': the same "
                        "three columns as open inlet particles with prescribed velocity U_feed and "
-                       "pressure (hydrostatic plus the fluid's row-wise P' just downstream), no "
+                       "pressure (inflow.buffer_pressure), no "
                        "wall at the inlet, so no corner with the bed or the surface",
                        choices=("buffer", "piston"))
     buffer_pressure: str = F("zero-gradient", "pressure of the inlet buffer (inflow.treatment = "

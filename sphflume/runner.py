@@ -323,7 +323,8 @@ def _finish(case, sim, sampler, out, wall, particle_steps):
                             "eq. (21), m = 6" if case.turbulent else "eq. (20)")
         if case.flume.slope > 0:
             try:  # the averaging window's snapshots, as `sphflume budget` reads them
-                s["shear_stress_carried"] = round(stress_budget(out, case=case, info=sim.info)[1]["carried_fraction"], 4)
+                meta = stress_budget(out, case=case, info=sim.info)[1]
+                s["shear_stress_carried"] = round(meta["carried_fraction"], 4)
             except ValueError:  # no snapshot in the window: no budget
                 pass
     else:
