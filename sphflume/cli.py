@@ -23,7 +23,7 @@ def _extend(d, t_end):
     checkpoint); returns an error message or None."""
     import tomli_w
 
-    from . import checkpoint, output
+    from .io import checkpoint, output
     try:
         case = load(str(d / "case.toml"), [f"run.t_end={t_end!r}"])
     except CaseError as e:
@@ -168,7 +168,7 @@ def _budget(run_dir, t0, reach):
     d = _run_folder("budget", run_dir)
     if d is None:
         return 2
-    from .runner import stress_budget
+    from .post.run_folder import stress_budget
     try:
         b, meta = stress_budget(d, t0, reach)
     except (CaseError, ValueError) as e:
@@ -192,7 +192,7 @@ def _windows(run_dir, window):
     d = _run_folder("windows", run_dir)
     if d is None:
         return 2
-    from .runner import window_profiles
+    from .post.run_folder import window_profiles
     try:
         rows = window_profiles(d, window)
     except (CaseError, ValueError) as e:

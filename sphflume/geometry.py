@@ -1,6 +1,6 @@
 """Initial particle sets: the bed (and tank walls) as WALL + two DUMMY layers, the
-inflow piston, and the fluid lattice. A mirror bed (bed.treatment 'mirror...') has no
-bed particles: its ghosts are made every step (boundaries.MirrorBed).
+inflow piston, and the fluid lattice. A mirror bed (bed.treatment 'mirror') has no
+bed particles: its ghosts are made every step (boundaries.mirror.MirrorBed).
 
 The solid boundary is a polyline with the fluid on its left. Boundary particles
 are the lattice points (x, y) = ((i + 1/2) dx, (j + 1/2) dx) on the solid side
@@ -10,10 +10,46 @@ fluid volume fills exactly the region above it (a flat bed y = 0 has its WALL ro
 at y = -dx/2).
 """
 
+from dataclasses import dataclass
+
 import numpy as np
 from scipy.spatial import cKDTree
 
 from .particles import DUMMY, FLUID, INFLOW_DUMMY, INFLOW_WALL, INLET, OUTFLOW, WALL, Particles
+
+
+@dataclass(frozen=True)
+class PistonLayout:
+    """Where the inflow's three columns sit in the particle arrays: slots
+    [start, stop), the front column's indices (bed to top) and its rows below the
+    inflow depth (those that melt)."""
+
+    start: int
+    stop: int
+    front: np.ndarray
+    fluid_rows: np.ndarray
+
+
+@dataclass(frozen=True)
+class Geometry:
+    """The facts of a flume that the step and the analysis read: the lattice depth
+    (n_rows dx), the bed polyline (extended flat far beyond both ends), the outflow line
+    x_out (None for a tank), the inflow columns (None for a tank), the computational box
+    and the initial free surface level."""
+
+    depth: float
+    n_rows: int
+    poly: np.ndarray
+    x_out: float | None
+    piston: PistonLayout | None
+    x_min: float
+    x_max: float
+    y_min: float
+    surface: float
+
+    def bed_height(self, x):
+        """Bed level at x (m)."""
+        return bed_height(self.poly, x)
 
 
 def bed_polyline(case):
@@ -51,7 +87,7 @@ def _lattice(x0, x1, y0, y1, dx):
 
 
 def build(case):
-    """The initial Particles of a case, and a dict of geometric facts."""
+    """The initial Particles of a case, and its Geometry."""
     dx, h = case.numerics.dx, case.h
     L, H, d = case.flume.length, case.flume.height, case.flow.depth
     tank = case.flume.type == "tank"
@@ -121,8 +157,8 @@ def build(case):
         pos.append(ppos)
         kind.append(pkind)
         partner.append(ppartner)
-        piston = dict(start=nb, stop=nb + ppos.shape[0], front=front,
-                      fluid_rows=np.arange(n_rows))
+        piston = PistonLayout(start=nb, stop=nb + ppos.shape[0], front=front,
+                              fluid_rows=np.arange(n_rows))
         nb += ppos.shape[0]
     pos = np.vstack(pos)
     kind = np.concatenate(kind)
@@ -143,12 +179,12 @@ def build(case):
                 v[:, 0] *= case.developed_shape((sel[:, 1] - bed_height(poly, sel[:, 0])) / depth)
             parts.append(sel, v, k, rho0=case.fluid.rho0)
     if piston is not None:
-        parts.vel[piston["start"]:piston["stop"], 0] = u0
+        parts.vel[piston.start:piston.stop, 0] = u0
     # hydrostatic initial pressure (warm start of the first PPE)
     g = np.hypot(*case.gvec)
     surf = bed_height(poly, 0.0) + depth
     wet = np.isin(parts.kind, (FLUID, OUTFLOW, WALL, INLET))
     parts.p[:] = np.where(wet, np.maximum(case.fluid.rho0 * g * (surf - parts.pos[:, 1]), 0.0), 0.0)
-    info = dict(depth=depth, n_rows=n_rows, x_out=None if tank else L, poly=poly, piston=piston,
-                x_min=x_lo, x_max=x_hi, y_min=ymin, surface=surf)
-    return parts, info
+    geo = Geometry(depth=depth, n_rows=n_rows, poly=poly, x_out=None if tank else float(L),
+                   piston=piston, x_min=x_lo, x_max=x_hi, y_min=ymin, surface=surf)
+    return parts, geo

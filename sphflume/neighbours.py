@@ -25,10 +25,6 @@ class Neighbours:
     wij: np.ndarray  # (M,) W_ab
     fij: np.ndarray  # (M,) (dW/dr)/r, grad_a W_ab = r_ab * fij
 
-    @property
-    def n_pairs(self):
-        return self.j.shape[0]
-
 
 @njit(cache=True)
 def _cells(x, y, cell, xmin, ymin, nx, ny):

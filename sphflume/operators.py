@@ -293,11 +293,12 @@ def velocity_gradient(indptr, jj, rx, ry, fij, vol, L, vel):
 
 @njit(cache=True, parallel=True)
 def xsph_and_shift(indptr, jj, rx, ry, wij, fij, m, rho, vol, vel, kind, surf_normal,
-                   eps, shift_a, shift_lind, h, dx, dt, w_dx):
+                   eps, shift_a, h, dx, dt, w_dx):
     """Per FLUID particle: the XSPH velocity correction (Monaghan 1992),
     eps sum_b m_b/rho_ab (u_b - u_a) W_ab, and the Fickian shifting displacement
-    dr = -D grad C with D = A h |u| dt (Skillen et al. 2013) or, if shift_lind,
-    D = A h^2 (Lind et al. 2012), with the tensile term of Lind et al. (2012);
+    dr = -D grad C with D = A h |u| dt (Skillen et al. 2013; it vanishes at rest, where
+    the D = A h^2 of Lind et al. 2012 stirs still water), with the tensile term of
+    Lind et al. (2012);
     particles at or near the free surface (surf_normal != 0) shift only along the
     surface (Lind et al. 2012): there grad C is mostly the kernel truncation, and its
     normal part would lift the rows below the surface into it.
@@ -324,10 +325,7 @@ def xsph_and_shift(indptr, jj, rx, ry, wij, fij, m, rho, vol, vel, kind, surf_no
         dv[a, 0] = eps * xs
         dv[a, 1] = eps * ys
         if shift_a > 0.0:
-            if shift_lind:
-                d = shift_a * h * h
-            else:
-                d = shift_a * h * np.sqrt(vel[a, 0] ** 2 + vel[a, 1] ** 2) * dt
+            d = shift_a * h * np.sqrt(vel[a, 0] ** 2 + vel[a, 1] ** 2) * dt
             sx = -d * cx
             sy = -d * cy
             nx = surf_normal[a, 0]

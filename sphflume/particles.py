@@ -102,14 +102,23 @@ class Particles:
         self.pid[idx] = -1
         self.partner[idx] = -1
 
-    def active(self):
-        """Mask of the particles that exist (not parked)."""
-        return self.kind != PARKED
-
     def physical(self):
         """Mask of the particles of the flow and its boundaries: neither parked nor the
         mirror ghosts (what outputs, counts and digests are made of)."""
         return (self.kind != PARKED) & (self.kind != MIRROR)
+
+    def state(self):
+        """Everything a checkpoint needs to restore this set exactly."""
+        s = {k: getattr(self, k) for k in self.ARRAYS}
+        s.update(n_boundary=self.n_boundary, next_id=self.next_id, park=list(self.park),
+                 spot=self._spot)
+        return s
+
+    def set_state(self, s):
+        for k in self.ARRAYS:
+            setattr(self, k, np.array(s[k]))
+        self.n_boundary, self.next_id = int(s["n_boundary"]), int(s["next_id"])
+        self.park, self._spot = tuple(s["park"]), int(s["spot"])
 
     def set_mirrors(self, pos, vel, source):
         """Replace last step's mirror ghosts by new ones (parked slots are reused;

@@ -11,85 +11,22 @@ from pathlib import Path
 import numpy as np
 import tomli_w
 
-from . import analysis, checkpoint, output
-from .case import KAPPA, LOG_B
-from .particles import FLUID, OUTFLOW
-from .solver import Simulation
+from .constants import KAPPA, LOG_B
+from .hydraulics import hydrostatic, log_law_profile, power_law_profile
+from .io import checkpoint, figures, output
+from .particles import FLUID
+from .post.profiles import fit_power_law, profile_errors
+from .post.run_folder import stress_budget
+from .post.sampler import ProfileSampler, reference_profile
+from .simulation import Simulation
 
 
 def _threads(n):
     from threadpoolctl import threadpool_limits
-    threadpool_limits(1)  # BLAS threads would fight numba's (PERFORMANCE.md)
+    threadpool_limits(1)  # BLAS threads would fight numba's for the same cores
     if n:
         import numba
         numba.set_num_threads(min(n, numba.config.NUMBA_NUM_THREADS))
-
-
-class ProfileSampler:
-    """Time average of the velocity profile at x = section (MLS kernel interpolation
-    of the fluid velocity at the particle-row heights), over the final window."""
-
-    def __init__(self, case, info):
-        self.case = case
-        dx = case.numerics.dx
-        bed = float(np.interp(case.output.section, info["poly"][:, 0], info["poly"][:, 1]))
-        self.points, self.y = analysis.profile_points(case.output.section, info["depth"], dx, bed)
-        self.t_start = case.run.t_end - case.output.average_window
-        self.next_t = self.t_start
-        self.sum = np.zeros((self.y.size, 2))
-        self.sum_p = np.zeros(self.y.size)
-        self.n = 0
-
-    def profile(self, sim):
-        """Instantaneous (u, v, p) at the sample points."""
-        P = sim.parts
-        return self.interpolate(P.kind, P.pos, P.rho, np.column_stack([P.vel, P.p]))
-
-    def interpolate(self, kind, pos, rho, values):
-        """MLS kernel interpolation of the flow particles' (N, k) values at the sample
-        points (a run's state or a snapshot's arrays)."""
-        f = (kind == FLUID) | (kind == OUTFLOW)
-        c = self.case
-        vol = c.fluid.rho0 * c.numerics.dx ** 2 / rho[f]
-        return analysis.interpolate(pos[f], vol, values[f], self.points, c.h, "mls")
-
-    def maybe_sample(self, sim):
-        if sim.t + 1e-12 < self.next_t:
-            return
-        res = self.profile(sim)
-        if sim.t + 1e-12 >= self.t_start:
-            ok = np.isfinite(res[:, 0])
-            self.sum[ok] += res[ok, :2]
-            self.sum_p[ok] += res[ok, 2]
-            self.n += 1
-            self.next_t = sim.t + self.case.output.average_every
-
-    def state(self):
-        """The accumulators, for a checkpoint (JSON: floats round-trip exactly)."""
-        return dict(sum=self.sum.tolist(), sum_p=self.sum_p.tolist(), n=self.n,
-                    next_t=self.next_t, t_start=self.t_start)
-
-    def restore(self, s):
-        if abs(s.get("t_start", self.t_start) - self.t_start) > 1e-9:
-            return  # run.t_end was extended: the window moved, start its average afresh
-        self.sum, self.sum_p = np.array(s["sum"]), np.array(s["sum_p"])
-        self.n, self.next_t = s["n"], s["next_t"]
-
-    def mean(self):
-        if self.n == 0:
-            return None
-        return self.sum / self.n, self.sum_p / self.n
-
-
-def reference_profile(case, y, depth, u):
-    """The reference a channel profile is judged against: eq. (20) (laminar) or, with
-    a turbulence model, the smooth-bed power law eq. (21) with m = 6 and the U_max
-    that fits the computed profile best (the paper's Fig. 6-7 compare U/U_max)."""
-    if case.turbulent:
-        return analysis.power_law_profile(y, depth, analysis.power_law_amplitude(y, u, depth, 6.0),
-                                          6.0)
-    return analysis.laminar_profile(y, depth, case.u_max)
-
 
 class OutputExists(RuntimeError):
     """The output folder holds another run."""
@@ -134,7 +71,7 @@ def run(case, out_dir=None, quiet=False, progress=True, resume=False, force=Fals
     if not resume:
         output.write_text(out / "case.toml", tomli_w.dumps(case.to_dict()))
     sim = Simulation(case)
-    sampler = ProfileSampler(case, sim.info)
+    sampler = ProfileSampler(case, sim.geometry)
     st = dict(pvd=[], history=[], next_out=0.0, n_out=0, particle_steps=0, wall_before=0.0,
               next_ckpt=0.0, resumed=0)
     if resume:
@@ -162,8 +99,8 @@ def run(case, out_dir=None, quiet=False, progress=True, resume=False, force=Fals
         row = dict(t=sim.t, step=sim.step_no, particles=sim.n_active, dt=sim.dt or 0.0,
                    u_bed=float(res[0, 0]), u_top=float(res[-1, 0]))
         if case.flume.type == "channel" and case.u_max > 0:
-            ref = reference_profile(case, sampler.y, sim.info["depth"], res[:, 0])
-            row["l2_error"] = float(analysis.profile_errors(res[:, 0], ref)[0])
+            ref = reference_profile(case, sampler.y, sim.geometry.depth, res[:, 0])
+            row["l2_error"] = float(profile_errors(res[:, 0], ref)[0])
         history.append(row)
         output.write_text(out / "history.csv", ",".join(history[0]) + "\n" + "".join(
             ",".join(f"{v:.6g}" for v in r.values()) + "\n" for r in history))
@@ -267,7 +204,7 @@ def _restart(sim, path, case, st):
     if sim.t >= case.run.t_end:
         raise RestartError(f"--restart-from = {str(path)!r}: it is at t = {sim.t:g} s, not before "
                            f"run.t_end = {case.run.t_end:g} s")
-    sim.ppe.total_iterations = sim.ppe.solves = sim.ppe.rebuilds = 0
+    sim.ppe.reset_counters()
     sim.dt = None
     st.update(next_out=sim.t, next_ckpt=sim.t)
 
@@ -283,8 +220,7 @@ def _finish(case, sim, sampler, out, wall, particle_steps):
         ppe_rebuilds=sim.ppe.rebuilds, dt_last_s=sim.dt,
         **sim.accounting(),
     )
-    if sim.mirror is not None:
-        s["mirror_bed_reflections"] = sim.mirror.reflections
+    s.update(sim.bed.summary())
     if case.flume.type == "channel":
         if case.turbulent:
             s["u_star_m_per_s"] = case.u_star
@@ -298,40 +234,40 @@ def _finish(case, sim, sampler, out, wall, particle_steps):
     u = uv[:, 0]
     y = sampler.y
     if case.flume.type == "channel":
-        depth = sim.info["depth"]
+        depth = sim.geometry.depth
         u_ref = reference_profile(case, y, depth, u)
         s.update(profile_section_x_m=case.output.section, profile_samples=sampler.n,
                  near_bed_u_m_per_s=float(u[0]), near_bed_u_ref_m_per_s=float(u_ref[0]))
         title = f"{case.case.name}: x = {case.output.section:.2f} m"
         extra, plots = {}, {}
         if case.u_max > 0:  # eq. (20) needs a positive slope
-            l2, linf = analysis.profile_errors(u, u_ref)
+            l2, linf = profile_errors(u, u_ref)
             s.update(profile_l2_error=round(l2, 5), profile_max_error=round(linf, 5))
             title += f", L2 = {l2:.3f}"
         if case.turbulent and case.u_max > 0:
-            m, u_m = analysis.fit_power_law(y, u, depth)
-            u_log = analysis.log_law_profile(y, case.u_star, case.fluid.nu, KAPPA, LOG_B)
-            l2_log, _ = analysis.profile_errors(u, u_log)
+            m, u_m = fit_power_law(y, u, depth)
+            u_log = log_law_profile(y, case.u_star, case.fluid.nu)
+            l2_log, _ = profile_errors(u, u_log)
             s.update(fitted_m=round(m, 3), profile_l2_error_log_law=round(l2_log, 5))
-            u_fit = analysis.power_law_profile(y, depth, u_m, m)
+            u_fit = power_law_profile(y, depth, u_m, m)
             extra = {"u_log_law": u_log, "u_power_fit": u_fit}
             plots = {f"log law (kappa = {KAPPA}, B = {LOG_B})": u_log,
                      f"eq. (21) fitted, m = {m:.2f}": u_fit}
             title += f", m = {m:.2f}"
         output.write_profile_csv(out / "profile.csv", y, u, u_ref, extra)
-        output.plot_profile(out / "profile.png", y, u, u_ref, title, plots,
+        figures.plot_profile(out / "profile.png", y, u, u_ref, title, plots,
                             "eq. (21), m = 6" if case.turbulent else "eq. (20)")
         if case.flume.slope > 0:
             try:  # the averaging window's snapshots, as `sphflume budget` reads them
-                meta = stress_budget(out, case=case, info=sim.info)[1]
+                meta = stress_budget(out, case=case, geometry=sim.geometry)[1]
                 s["shear_stress_carried"] = round(meta["carried_fraction"], 4)
             except ValueError:  # no snapshot in the window: no budget
                 pass
     else:
         g = abs(sim.gy)
-        p_ref = analysis.hydrostatic(sampler.points[:, 1], sim.info["surface"], case.fluid.rho0, g)
-        l2, linf = analysis.profile_errors(pm, p_ref)
-        depth = sim.info["depth"]
+        p_ref = hydrostatic(sampler.points[:, 1], sim.geometry.surface, case.fluid.rho0, g)
+        l2, linf = profile_errors(pm, p_ref)
+        depth = sim.geometry.depth
         f = P.kind == FLUID
         speed = np.hypot(*P.vel[f].T)
         # bottom pressure: the lowest sample extrapolated hydrostatically to the bed line
@@ -343,116 +279,5 @@ def _finish(case, sim, sampler, out, wall, particle_steps):
                  speed_rms_over_sqrt_gH=round(float(np.sqrt((speed ** 2).mean()) / np.sqrt(g * depth)), 5))
         output.write_profile_csv(out / "profile.csv", y, u, np.zeros_like(u),
                                  {"p": pm, "p_ref": p_ref})
-    output.plot_particles(out / "particles.png", P, f"{case.case.name}, t = {sim.t:.2f} s")
+    figures.plot_particles(out / "particles.png", P, f"{case.case.name}, t = {sim.t:.2f} s")
     return s
-
-
-def _channel_run(run_dir, option, value, unit):
-    """(folder, case, geometry info) of a channel run's folder; `option` = value must be
-    > 0 (a ValueError naming it otherwise)."""
-    from .case import load
-    from .geometry import build
-    d = Path(run_dir)
-    case = load(d / "case.toml")
-    if case.flume.type != "channel":
-        raise ValueError(f"{d}: a {case.flume.type} has no channel profile")
-    if not value > 0:
-        raise ValueError(f"{option} = {value!r}: must be > 0 {unit}")
-    return d, case, build(case)[1]
-
-
-def window_profiles(run_dir, window):
-    """The section profile averaged over consecutive time windows of `window` seconds,
-    from a run's snapshots (the runner's MLS interpolation at the same points), each
-    against the case's references: how a user judges that a run has become steady.
-    Returns the rows (dicts) and writes them to RUN/profile_windows.csv."""
-    d, case, info = _channel_run(run_dir, "--window", window, "s")
-    sampler = ProfileSampler(case, info)
-    y, depth = sampler.y, info["depth"]
-    bins = {}
-    tol = min(0.01 * window, 0.5 * case.output.interval)
-    for f in sorted((d / "snapshots").glob("step_*.npz")):
-        with np.load(f) as s:
-            t = float(s["t"])
-            if t <= 0:
-                continue  # the start state is no sample of the flow
-            u = sampler.interpolate(s["kind"], s["pos"], s["rho"], s["vel"])[:, 0]
-        # a snapshot lands up to a step after its output time: bin by the output time
-        k = int(np.floor((t - tol) / window))
-        acc = bins.setdefault(k, [np.zeros(y.size), 0])
-        acc[0] += u
-        acc[1] += 1
-    rows, prev = [], None
-    for k in sorted(bins):
-        u = bins[k][0] / bins[k][1]
-        ref = reference_profile(case, y, depth, u)
-        row = dict(t0=k * window, t1=(k + 1) * window, samples=bins[k][1])
-        # the profile's change from the window before, relative: 0 when steady (up to the
-        # windows' sampling noise)
-        row["change"] = (float(np.linalg.norm(u - prev) / np.linalg.norm(u))
-                         if prev is not None else float("nan"))
-        prev = u
-        if case.u_max > 0:
-            l2, linf = analysis.profile_errors(u, ref)
-            row.update(l2=l2, max_error=linf)
-        row.update(u_first=float(u[0]), u_first_ref=float(ref[0]), u_top=float(u[-1]),
-                   u_top_ref=float(ref[-1]))
-        if case.turbulent and case.u_max > 0:
-            row["fitted_m"] = analysis.fit_power_law(y, u, depth)[0]
-            u_log = analysis.log_law_profile(y, case.u_star, case.fluid.nu, KAPPA, LOG_B)
-            row["l2_log_law"] = analysis.profile_errors(u, u_log)[0]
-        rows.append(row)
-    if rows:
-        keys = list(rows[0])
-        output.write_text(d / "profile_windows.csv", ",".join(keys) + "\n" + "".join(
-            ",".join(f"{r[k]:.6g}" for k in keys) + "\n" for r in rows))
-    return rows
-
-
-def stress_budget(run_dir, t0=None, reach=0.5, case=None, info=None):
-    """The shear-stress budget (analysis.shear_stress_budget) of a channel run from its
-    snapshots at t >= t0 (default: the averaging window before the last snapshot), over
-    the fluid particles of the reach [section - reach, section] (a locally flat bed is
-    assumed there; heights are taken above the bed line). Writes RUN/stress_budget.csv;
-    returns (budget dict, meta dict with the window, the sample count and the carried
-    fraction). A finished simulation passes its own case and geometry info, so that the
-    folder's case.toml is not reloaded and the geometry not rebuilt."""
-    if case is None or info is None:
-        d, case, info = _channel_run(run_dir, "--reach", reach, "m")
-    else:
-        d = Path(run_dir)
-    x1 = case.output.section
-    x0 = max(x1 - reach, 0.0)
-    files = []
-    for f in sorted((d / "snapshots").glob("step_*.npz")):
-        with np.load(f) as s:
-            files.append((float(s["t"]), f))
-    files = [(t, f) for t, f in files if t > 0]
-    if not files:
-        raise ValueError(f"{d}/snapshots holds no snapshot after t = 0")
-    t_last = files[-1][0]
-    if t0 is None:
-        t0 = t_last - case.output.average_window - 0.5 * case.output.interval
-    files = [(t, f) for t, f in files if t >= t0 - 1e-9]
-    if not files:
-        raise ValueError(f"--t0 = {t0}: no snapshot at or after it (last at t = {t_last:.4g} s)")
-    poly = info["poly"]
-    ys, us, vs, nts = [], [], [], []
-    for _, f in files:
-        with np.load(f) as s:
-            pos, vel, kind = s["pos"], s["vel"], s["kind"]
-            nut = s["eddy_viscosity"] if "eddy_viscosity" in s.files else np.zeros(len(kind))
-        sel = (kind == FLUID) & (pos[:, 0] >= x0) & (pos[:, 0] <= x1)
-        ys.append(pos[sel, 1] - np.interp(pos[sel, 0], poly[:, 0], poly[:, 1]))
-        us.append(vel[sel, 0])
-        vs.append(vel[sel, 1])
-        nts.append(nut[sel])
-    depth, dx = info["depth"], case.numerics.dx
-    b = analysis.shear_stress_budget(np.concatenate(ys), np.concatenate(us), np.concatenate(vs),
-                                     np.concatenate(nts), depth, dx, case.fluid.nu, case.gvec[0])
-    keys = ["y", "samples", "u", "nu_t", "reynolds", "sps", "viscous", "total", "uniform"]
-    output.write_text(d / "stress_budget.csv", ",".join(keys) + "\n" + "".join(
-        ",".join(f"{b[k][i]:.6g}" for k in keys) + "\n" for i in range(b["y"].size)))
-    meta = dict(t0=files[0][0], t1=files[-1][0], snapshots=len(files), x0=x0, x1=x1,
-                carried_fraction=analysis.carried_fraction(b, case.h, depth))
-    return b, meta

@@ -6,11 +6,92 @@ fields, so a rigid-body motion gives nu_T = 0 to round-off).
 The mixing-length closure (turbulence.model = "mixing-length") puts the same stress form on
 Prandtl's length l = kappa y (1 - y/d)^(1/2) (Nezu & Nakagawa 1993) with van Driest's
 damping, instead of the particle-scale Cs dx: its uniform flow carries tau = rho u*^2 (1 - y/d),
-which the particle-scale SPS of a 2D flume cannot (sphflume budget)."""
+which the particle-scale SPS of a 2D flume cannot (`sphflume budget` measures it)."""
 
 import numpy as np
 from numba import njit, prange
 
+from . import operators as op
+from .constants import C_MU, KAPPA, VAN_DRIEST_A
+from .geometry import distance_to_polyline
+from .particles import DUMMY, INFLOW_DUMMY
+
+
+class Laminar:
+    """turbulence.model = 'none': the molecular viscosity nu0 alone."""
+
+    def __init__(self, case, geometry):
+        self.nu_t = np.zeros(0)  # eddy viscosity of the last step, per particle
+
+    def stress(self, parts, f, vel, bed):
+        """tau/rho per particle as (xx, xy, yy) rows, or None; f the step's fields."""
+        return None
+
+    def eddy_viscosity(self, n):
+        """nu_T of the last step on n slots (0 where the last step had none)."""
+        nu = np.zeros(n)
+        k = min(n, self.nu_t.size)
+        nu[:k] = self.nu_t[:k]
+        return nu
+
+    def state(self):
+        return dict(nu_t=self.nu_t)
+
+    def set_state(self, s):
+        self.nu_t = np.array(s["nu_t"])
+
+
+class EddyViscosity(Laminar):
+    """The stress of eq. (3) from the corrected velocity gradient of the velocities the
+    particles present (the viscous term's): dummies take their wall partner's
+    gradient, ghosts their source's reflected (bed.reflect_gradient). Subclasses give
+    nu_T = c_nu |S| and k = c_k |S|^2 per particle."""
+
+    def stress(self, parts, f, vel, bed):
+        G = op.velocity_gradient(*f.args, f.nb.fij, f.vol, f.L, vel)
+        dum = (parts.kind == DUMMY) | (parts.kind == INFLOW_DUMMY)
+        G[dum] = G[parts.partner[dum]]
+        bed.reflect_gradient(G)
+        c_nu, c_k = self.coefficients(parts, dum)
+        T, self.nu_t = eddy_stress(G, c_nu, c_k)
+        return T
+
+
+class SPS(EddyViscosity):
+    """turbulence.model = 'sps': nu_T = (Cs dx)^2 |S| (eq. 4), k = C_I dx^2 |S|^2."""
+
+    def __init__(self, case, geometry):
+        super().__init__(case, geometry)
+        dx, tc = case.numerics.dx, case.turbulence
+        self.cs_dx2, self.ci_dx2 = (tc.cs * dx) ** 2, tc.ci * dx ** 2
+
+    def coefficients(self, parts, dummies):
+        n = parts.n
+        return np.full(n, self.cs_dx2), np.full(n, self.ci_dx2)
+
+
+class MixingLength(EddyViscosity):
+    """turbulence.model = 'mixing-length': nu_T = l^2 |S| with Prandtl's length of a
+    uniform channel of the inflow depth over the bed polyline (mixing_length)."""
+
+    def __init__(self, case, geometry):
+        super().__init__(case, geometry)
+        self.poly = geometry.poly
+        self.depth, self.u_star, self.nu = case.flow.depth, case.u_star, case.fluid.nu
+
+    def coefficients(self, parts, dummies):
+        y = distance_to_polyline(parts.pos, self.poly)
+        lm = mixing_length(y, self.depth, self.u_star, self.nu, KAPPA)
+        lm[dummies] = lm[parts.partner[dummies]]  # as their gradient: the wall's
+        l2 = np.asarray(lm, float) ** 2
+        return l2, l2 / np.sqrt(C_MU)
+
+
+MODELS = {"none": Laminar, "sps": SPS, "mixing-length": MixingLength}  # turbulence.model
+
+
+def make_model(case, geometry):
+    return MODELS[case.turbulence.model](case, geometry)
 
 
 def sps_stress(G, cs_dx2, ci_dx2):
@@ -22,7 +103,7 @@ def sps_stress(G, cs_dx2, ci_dx2):
     return eddy_stress(G, np.full(n, cs_dx2), np.full(n, ci_dx2))
 
 
-def mixing_length(y, depth, u_star, nu, kappa=0.41, a_plus=26.0):
+def mixing_length(y, depth, u_star, nu, kappa=KAPPA, a_plus=VAN_DRIEST_A):
     """Prandtl's mixing length of a uniform open-channel flow, l = kappa y (1 - y/d)^(1/2)
     (Nezu & Nakagawa 1993) times van Driest's damping 1 - exp(-y+/A+), y+ = y u*/nu,
     A+ = 26; zero at and above the surface. With nu_T = l^2 |S| the uniform flow's stress
@@ -32,7 +113,7 @@ def mixing_length(y, depth, u_star, nu, kappa=0.41, a_plus=26.0):
     return kappa * eta * depth * np.sqrt(1.0 - eta) * damp
 
 
-def mixing_length_stress(G, lm, c_mu=0.09):
+def mixing_length_stress(G, lm, c_mu=C_MU):
     """tau/rho of eq. (3) with nu_T = l^2 |S| and the equilibrium k = nu_T |S| / C_mu^(1/2)
     (production = dissipation, C_mu = 0.09), l from mixing_length. Returns (T, nu_T)."""
     l2 = np.asarray(lm, float) ** 2

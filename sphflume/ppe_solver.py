@@ -1,18 +1,5 @@
-"""The pressure Poisson equation eq. (12) with the Laplacian eq. (18).
-
-The matrix has one row per particle, so its size changes only when particles are
-created or deleted and an AMG hierarchy can be reused between steps:
-- UNKNOWN rows: -lap(P)_a = -src_a, coefficients from eq. (18);
-- DIRICHLET rows (free surface, outflow): identity, value moved to the neighbours'
-  right-hand side (their columns are removed, so the matrix stays symmetric);
-- EXCLUDED rows (dummies): identity with value 0, no coupling at all (their
-  pressure is set from their wall particle after the solve);
-- MIRRORED rows (ghosts of a mirror bed): identity; a neighbour's term
-  k_am (P_a - P_m) with P_m = P_s + off_m is folded onto the ghost's source s
-  (an unknown's column, or a known value on the right-hand side). Reflection keeps
-  |r_a - r_m| = |r_s - r_a'|, so the folded matrix stays symmetric.
-With equal masses the matrix is symmetric positive definite.
-"""
+"""Solving the PPE: AMG-preconditioned conjugate gradients with a hierarchy reused
+between steps, or a direct LU for small systems."""
 
 import logging
 import time
@@ -20,16 +7,8 @@ import time
 import numpy as np
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
-from numba import njit, prange
-
-from .operators import ETA2
 
 log = logging.getLogger(__name__)
-
-UNKNOWN = 0
-DIRICHLET = 1
-EXCLUDED = 2
-MIRRORED = 3
 
 
 class PPEError(RuntimeError):
@@ -42,133 +21,28 @@ class PPEError(RuntimeError):
             f"after {iterations} iterations (tolerance {tol:.1e})")
 
 
-@njit(cache=True, inline="always")
-def _column(b, role, partner):
-    """The unknown a neighbour's pressure stands for: b, a mirror's source, or -1."""
-    if role[b] == UNKNOWN:
-        return b
-    if role[b] == MIRRORED and role[partner[b]] == UNKNOWN:
-        return partner[b]
-    return -1
-
-
-@njit(cache=True, parallel=True)
-def _count(indptr, jj, role, partner):
-    n = indptr.shape[0] - 1
-    cnt = np.ones(n, np.int64)
-    for a in prange(n):
-        if role[a] != UNKNOWN:
-            continue
-        c = 1
-        for k in range(indptr[a], indptr[a + 1]):
-            if _column(jj[k], role, partner) >= 0:
-                c += 1
-        cnt[a] = c
-    return cnt
-
-
-@njit(cache=True, parallel=True)
-def _fill(indptr, jj, r, fij, m, rho, h, role, pvalue, src, partner, off, aptr, aidx, adat,
-          rhs):
-    n = indptr.shape[0] - 1
-    eta2 = ETA2 * h * h
-    for a in prange(n):
-        s = aptr[a]
-        if role[a] != UNKNOWN:
-            aidx[s] = a
-            adat[s] = 1.0
-            rhs[a] = pvalue[a] if role[a] == DIRICHLET else 0.0
-            continue
-        diag = 0.0
-        b_rhs = -src[a]
-        q = s + 1
-        for k in range(indptr[a], indptr[a + 1]):
-            b = jj[k]
-            rb = role[b]
-            known = 0.0
-            if rb == MIRRORED:
-                known = off[b]
-                b = partner[b]
-                rb = role[b]
-            if rb == EXCLUDED or rb == MIRRORED:
-                continue
-            rab = rho[a] + rho[b]
-            kab = -8.0 * m * (r[k] * r[k] * fij[k]) / (rab * rab * (r[k] * r[k] + eta2))
-            diag += kab
-            b_rhs += kab * known
-            if rb == UNKNOWN:
-                aidx[q] = b
-                adat[q] = -kab
-                q += 1
-            else:
-                b_rhs += kab * pvalue[b]
-        aidx[s] = a
-        adat[s] = diag if diag > 0.0 else 1.0
-        rhs[a] = b_rhs
-        # columns in order: a sorted row halves the cost of a product or a sweep
-        for i in range(s + 1, q):
-            ci, vi = aidx[i], adat[i]
-            k = i - 1
-            while k >= s and aidx[k] > ci:
-                aidx[k + 1] = aidx[k]
-                adat[k + 1] = adat[k]
-                k -= 1
-            aidx[k + 1] = ci
-            adat[k + 1] = vi
-
-
-def assemble(nb, m, rho, h, role, pvalue, src, partner=None, off=None):
-    """CSR matrix and right-hand side of the PPE (see module docstring); partner and
-    off (Pa) are needed when roles include MIRRORED."""
-    role = np.ascontiguousarray(role, np.int8)
-    mirrored = bool((role == MIRRORED).any())
-    if partner is None:
-        partner = np.full(role.size, -1, np.int64)
-    if off is None:
-        off = np.zeros(role.size)
-    cnt = _count(nb.indptr, nb.j, role, partner)
-    n = cnt.shape[0]
-    aptr = np.zeros(n + 1, np.int64)
-    np.cumsum(cnt, out=aptr[1:])
-    nnz = int(aptr[-1])
-    aidx = np.empty(nnz, np.int32)
-    adat = np.empty(nnz)
-    rhs = np.empty(n)
-    _fill(nb.indptr, nb.j, nb.r, nb.fij, m, rho, h, role, pvalue, src, partner, off, aptr, aidx,
-          adat, rhs)
-    A = sp.csr_matrix((adat, aidx, aptr), shape=(n, n))
-    A.has_sorted_indices = True
-    if mirrored:  # a source met directly and through its ghost: one entry
-        A.sum_duplicates()
-    return A, rhs
-
 
 class PressureSolver:
     """One interface for the PPE solvers.
 
     method "amg-cg": conjugate gradients preconditioned by a pyamg V-cycle (amg
     "smoothed-aggregation" or "ruge-stuben"), warm-started from the last pressure. The
-    full set-up (strength, aggregation, prolongators) runs every `rebuild_every` steps,
-    when the system size changes, or when the iterations grow past 1.5x (+2) those after
-    the last set-up; in the steps between, the whole hierarchy is kept and only the
-    smoother sees the current matrix. With `refresh_every` = k > 0 the coarse operators
-    are also recomputed from the current matrix every k steps (Galerkin products R A P,
-    a fresh coarse LU; a quarter of a set-up): measured on laminar-d010 (dx = 0.005,
-    steps 30-330 from the plug) it did not lower the iterations (10.8 with a refresh
-    every step, 10.3 without at dt = 2e-3; 5.05 and 5.06 at 2e-4) and cost 9 ms a step,
-    so it is off (0) by default. method "direct": sparse LU (small problems).
+    full set-up (strength, aggregation, prolongators, coarse operators) runs every
+    `rebuild_every` steps, when the system size changes, or when the iterations grow
+    past 1.5x (+2) those after the last set-up; in the steps between, the whole
+    hierarchy is kept and only the smoother sees the current matrix (the matrix
+    changes slowly, and a stale hierarchy still brings CG to the tolerance in about as
+    many iterations). method "direct": sparse LU (small problems).
     """
 
-    def __init__(self, method="amg-cg", tol=1e-6, maxiter=500, rebuild_every=50,
-                 amg="smoothed-aggregation", refresh_every=0):
+    def __init__(self, method="amg-cg", tol=1e-6, maxiter=500, rebuild_every=20,
+                 amg="smoothed-aggregation"):
         if method not in ("amg-cg", "direct"):
             raise ValueError(f"unknown PPE solver {method!r}")
         if amg not in ("smoothed-aggregation", "ruge-stuben"):
             raise ValueError(f"unknown AMG method {amg!r}")
         self.amg = amg
         self.method, self.tol, self.maxiter, self.rebuild_every = method, tol, maxiter, rebuild_every
-        self.refresh_every = refresh_every
-        self._A_coarse = None  # the matrix the coarse operators were computed from
         self._ml = None
         self._M = None
         self._A_build = None  # the matrix of the last full set-up (kept for a resume)
@@ -220,20 +94,14 @@ class PressureSolver:
         self._ml = None
 
     def _set_operators(self, A):
-        """The level matrices of A through the kept prolongators (Galerkin R A P) and
-        the coarsest level's LU."""
+        """The level matrices of A through the prolongators (Galerkin R A P) and the
+        coarsest level's LU."""
         self._A = [A]
-        self._A_coarse = A
         for P, R in zip(self._P, self._R):
             Ac = sp.csr_matrix(R @ (self._A[-1] @ P))
             Ac.sort_indices()
             self._A.append(Ac)
         self._lu = spla.splu(self._A[-1].tocsc())
-
-    def _refresh(self, A):
-        t0 = time.perf_counter()
-        self._set_operators(A)
-        self.setup_seconds += time.perf_counter() - t0
 
     def _vcycle(self, b):
         """One V-cycle, symmetric Gauss-Seidel before and after the coarse correction
@@ -277,11 +145,9 @@ class PressureSolver:
             if stale or (self._iters_at_build and self.last_iterations > 1.5 * self._iters_at_build + 2):
                 self._build(A)
                 stale = True
-            elif self.refresh_every and self._age % self.refresh_every == 0:
-                self._refresh(A)
             else:
                 # the smoother always sees the current matrix; the coarse levels keep
-                # those of the last refresh (still a symmetric preconditioner)
+                # those of the last set-up (still a symmetric preconditioner)
                 self._A[0] = A
             self._age += 1
             its = 0
@@ -306,3 +172,29 @@ class PressureSolver:
         if not np.isfinite(res) or res > 2.0 * self.tol:
             raise PPEError(step, res, its, self.tol)
         return x
+
+    # checkpoint state -------------------------------------------------------
+    COUNTERS = ("last_iterations", "last_residual", "total_iterations", "solves", "rebuilds",
+                "_iters_at_build", "_age")
+
+    def state(self):
+        """Counters, and the matrix of the last full set-up: the set-up is a function of
+        that matrix alone, so a resumed run rebuilds the same hierarchy bit for bit."""
+        s = {k.lstrip("_"): getattr(self, k) for k in self.COUNTERS}
+        A = self._A_build
+        if A is not None:
+            s.update(matrix_data=A.data, matrix_indices=A.indices, matrix_indptr=A.indptr)
+        return s
+
+    def set_state(self, s):
+        self._ml = None
+        if "matrix_indptr" in s:
+            n = s["matrix_indptr"].size - 1
+            self._build(sp.csr_matrix((s["matrix_data"], s["matrix_indices"],
+                                       s["matrix_indptr"]), shape=(n, n)))
+        for k in self.COUNTERS:
+            setattr(self, k, s[k.lstrip("_")])
+
+    def reset_counters(self):
+        """Start the iteration statistics afresh (a run restarted from another's state)."""
+        self.total_iterations = self.solves = self.rebuilds = 0

@@ -1,0 +1,163 @@
+"""The inflow at the upstream end: the paper's melting piston (its Fig. 1), the open
+inlet buffer, and the tank's closed end wall."""
+
+import numpy as np
+
+from ..particles import FLUID
+from .rows import row_means, row_of
+
+
+class Inflow:
+    """What the time step asks of the upstream end. This plain form is a tank's wall:
+    it feeds nothing, and fluid behind it (x < -dx/2) has leaked through."""
+
+    created = 0
+
+    def __init__(self, case, geometry):
+        self.dx = case.numerics.dx
+
+    def prescribe_pressure(self, parts, p_hydro):
+        """Before the PPE: Dirichlet pressures of open inlet particles."""
+
+    def damp(self, parts, vel, dt):
+        """After the corrector: the inlet sponge, if any."""
+
+    def advance(self, parts, t, dt):
+        """After the position update: move the inflow over [t, t + dt], feed fluid."""
+
+    def discharge(self, t):
+        """Volume discharge per unit width fed at time t (m^2/s)."""
+        return 0.0
+
+    def behind(self, parts):
+        """Mask of the particles that are behind the upstream end (a leak if fluid)."""
+        return parts.pos[:, 0] < -0.5 * self.dx
+
+    def state(self):
+        return {}
+
+    def set_state(self, s):
+        pass
+
+
+class MeltingPiston(Inflow):
+    """inflow.treatment = 'piston': the paper's melting piston.
+
+    One INFLOW_WALL column and two INFLOW_DUMMY columns move at U_feed(t). When the
+    wall column has passed x_in + offset dx, its particles below the inflow depth
+    become FLUID, the first dummy column becomes the wall column and a new dummy
+    column appears at the back. The same geometry is kept here by spawning a fluid
+    column at the wall column's place and moving the three columns back by dx, so
+    the piston keeps its particle indices (and its row partners) for the whole run.
+    Rows above the inflow depth are not melted: the piston stands `extra_rows` dx
+    above the water so that the surface cannot climb over it.
+    """
+
+    def __init__(self, case, geometry):
+        super().__init__(case, geometry)
+        pc = geometry.piston
+        self.sl = slice(pc.start, pc.stop)
+        self.front = pc.front
+        self.fluid_rows = pc.fluid_rows
+        self.x_melt = case.inflow.melt_offset * self.dx
+        self.u_feed = case.flow.feed_velocity
+        self.ramp = case.flow.ramp_time if case.flow.start == "rest" else 0.0
+        self.rho0 = case.fluid.rho0
+        self.surface = geometry.surface
+        self.sponge = (case.inflow.damping_length, case.inflow.damping_rate)
+        self.created = 0
+
+    def velocity(self, t):
+        """U_feed(t): ramped from rest over flow.ramp_time when the run starts at rest."""
+        if self.ramp > 0 and t < self.ramp:
+            return self.u_feed * t / self.ramp
+        return self.u_feed
+
+    def advance(self, parts, t, dt):
+        """The block moves as one and melts all its water rows at once."""
+        u = self.velocity(t + dt)
+        parts.vel[self.sl, 0] = u
+        parts.vel[self.sl, 1] = 0.0
+        parts.pos[self.sl, 0] += u * dt
+        if parts.pos[self.front[0], 0] > self.x_melt:
+            self._melt(parts, self.front[self.fluid_rows], u)
+            parts.pos[self.sl, 0] -= self.dx
+
+    def _melt(self, parts, rows, u):
+        new = parts.pos[rows].copy()
+        vel = np.zeros_like(new)
+        vel[:, 0] = u
+        parts.append(new, vel, FLUID, p=parts.p[rows].copy(), rho0=self.rho0)
+        self.created += rows.size
+
+    def damp(self, parts, vel, dt):
+        """Sponge over inflow.damping_length downstream of the inlet: the vertical
+        velocity relaxes at damping_rate (1 - x/length)^2 (damps the surface waves the
+        inlet sheds)."""
+        length, rate = self.sponge
+        if length <= 0:
+            return
+        s = 1.0 - parts.pos[:, 0] / length
+        sel = (parts.kind == FLUID) & (s > 0)
+        vel[sel, 1] *= np.exp(-rate * dt * s[sel] ** 2)
+
+    def discharge(self, t):
+        return self.velocity(t) * self.fluid_rows.size * self.dx
+
+    def behind(self, parts):
+        """Behind the wall column, below the water surface (through the piston)."""
+        xf = parts.pos[self.front[0], 0]
+        return (parts.pos[:, 0] < xf - 0.5 * self.dx) & (parts.pos[:, 1] < self.surface)
+
+    def state(self):
+        return dict(created=self.created)
+
+    def set_state(self, s):
+        self.created = int(s["created"])
+
+
+class InletBuffer(MeltingPiston):
+    """inflow.treatment = 'buffer': the piston's three columns as open INLET particles
+    as deep as the water, each row moving at its own inflow velocity (uniform U_feed,
+    or the developed profile at the same discharge) and melting on its own, with a
+    prescribed (Dirichlet) pressure: no wall at the inlet, so no corner with the bed
+    or the surface."""
+
+    def __init__(self, case, geometry):
+        super().__init__(case, geometry)
+        n = self.front.size
+        self.row_index = self.front[:, None] + n * np.arange(3)[None, :]
+        eta = (np.arange(n) + 0.5) / n
+        shape = (case.developed_shape(eta) if case.flow.inflow_profile == "developed"
+                 else np.ones(n))
+        self.row_shape = shape / shape.mean()  # the discharge stays U_feed d exactly
+        self.hydrostatic = case.inflow.buffer_pressure == "hydrostatic"
+        self.h = case.h
+        self.yb = geometry.bed_height(0.0)
+
+    def advance(self, parts, t, dt):
+        ur = self.velocity(t + dt) * self.row_shape  # per row
+        idx = self.row_index  # (rows, 3 columns)
+        parts.vel[idx, 0] = ur[:, None]
+        parts.vel[idx, 1] = 0.0
+        parts.pos[idx, 0] += ur[:, None] * dt
+        due = parts.pos[self.front, 0] > self.x_melt
+        if due.any():
+            self._melt(parts, self.front[due], ur[due])
+            parts.pos[idx[due], 0] -= self.dx
+
+    def prescribe_pressure(self, parts, p_hydro):
+        """P_h plus, row by row, the mean P' = P - P_h of the fluid within 2h downstream
+        of the inlet (zero normal gradient of P'), or P_h alone
+        (inflow.buffer_pressure = 'hydrostatic'). The zero-gradient copy lags the fluid
+        by a step; at d = 0.4 m, dx = 0.005, dt = 2e-3 that feedback grows."""
+        if self.hydrostatic:
+            parts.p[self.sl] = p_hydro[self.sl]
+            return
+        x, y = parts.pos[:, 0], parts.pos[:, 1]
+        up = (parts.kind == FLUID) & (x < self.x_melt + 2 * self.h)
+        if not up.any():
+            return
+        _, (pp,) = row_means(y[up], self.yb, self.dx, (parts.p[up] - p_hydro[up],))
+        sl = self.sl
+        parts.p[sl] = p_hydro[sl] + pp[row_of(y[sl], self.yb, self.dx, pp.size)]

@@ -1,0 +1,53 @@
+"""The smooth-wall log-law wall function of the mirror bed: the bed shear stress
+tau_w = rho u*^2 that a free-slip mirror does not exert."""
+
+import numpy as np
+
+from .. import operators as op
+from ..constants import KAPPA, LOG_B, SUBLAYER_Y_PLUS
+from ..particles import FLUID, MIRROR
+
+
+def log_law_u_star(u, y, nu, iters=30):
+    """Friction velocity u* of the smooth-wall law at distance y for tangential speed u:
+    u/u* = ln(y u*/nu)/kappa + B where y+ = y u*/nu > 11.06 (the log layer), u/u* = y+
+    below (the viscous sublayer, u* = sqrt(nu u / y)). Newton on the log branch from the
+    sublayer value; vectorised."""
+    u = np.abs(np.asarray(u, float))
+    y = np.maximum(np.asarray(y, float), 1e-12)
+    us = np.sqrt(nu * u / y)
+    log_branch = us * y / nu > SUBLAYER_Y_PLUS
+    v = np.where(log_branch, us, 0.0)
+    for _ in range(iters):
+        v = np.maximum(v, 1e-12)
+        f = v * (np.log(y * v / nu) / KAPPA + LOG_B) - u
+        fp = np.log(y * v / nu) / KAPPA + LOG_B + 1.0 / KAPPA
+        v = v - f / fp
+    return np.where(log_branch, np.maximum(v, 0.0), us)
+
+
+def wall_shear_acceleration(mirror, parts, nb, vol, nu):
+    """Acceleration of the fluid by the bed shear stress of the log-law wall function:
+    a_a = -2 u*_a^2 t_a (n_a . grad gamma_a), t_a the direction of a's tangential
+    velocity, n_a the bed normal, gamma the fluid fraction of a's kernel (its gradient
+    from the ghosts, operators.kernel_gradient_sum). gamma rises from 1/2 on the bed to 1 at
+    2h, so 2 n . grad gamma integrates to one across the layer and sum_a m_a |a_a| =
+    rho u*^2 times the bed length: the stress tau_w = rho u*^2 acts on the wetted bed
+    (Mayrhofer et al. 2015 apply a wall function through the same boundary term)."""
+    acc = np.zeros((parts.n, 2))
+    src = mirror.src
+    fl = parts.kind[src] == FLUID
+    src, nrm, ghost = src[fl], mirror.normal[fl], mirror.idx[fl]
+    if src.size == 0:
+        return acc
+    g = op.kernel_gradient_sum(nb.indptr, nb.j, nb.rx, nb.ry, nb.fij,
+                               np.where(parts.kind == MIRROR, vol, 0.0))
+    weight = 2.0 * np.maximum(-(g[src] * nrm).sum(1), 0.0)  # n.grad gamma = -n.ghost gradient
+    u = parts.vel[src]
+    ut = u - (u * nrm).sum(1)[:, None] * nrm
+    speed = np.hypot(ut[:, 0], ut[:, 1])
+    y = 0.5 * np.hypot(*(parts.pos[src] - parts.pos[ghost]).T)
+    us = log_law_u_star(speed, y, nu)
+    t = ut / np.maximum(speed, 1e-12)[:, None]
+    acc[src] = -(us * us * weight)[:, None] * t
+    return acc

@@ -1,0 +1,79 @@
+"""The validated case: its sections and the quantities derived from them."""
+
+import dataclasses
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from .. import hydraulics
+from .fields import (SECTIONS, Bed, CaseInfo, Flow, Fluid, Flume, Inflow, Numerics, Outflow,
+                     Output, Pressure, Run, Turbulence)
+
+
+@dataclass(frozen=True)
+class Case:
+    case: CaseInfo
+    flume: Flume
+    fluid: Fluid
+    flow: Flow
+    numerics: Numerics
+    pressure: Pressure
+    bed: Bed
+    turbulence: Turbulence
+    inflow: Inflow
+    outflow: Outflow
+    run: Run
+    output: Output
+
+    # derived quantities -------------------------------------------------
+    @property
+    def h(self):
+        return 1.2 * self.numerics.dx
+
+    @property
+    def theta(self):
+        return math.atan(self.flume.slope)
+
+    @property
+    def gvec(self):
+        g = self.fluid.gravity
+        return (g * math.sin(self.theta), -g * math.cos(self.theta))
+
+    @property
+    def u_max(self):
+        """U_max = g S0 d^2 / (2 nu0) of eq. (20)."""
+        return self.fluid.gravity * self.flume.slope * self.flow.depth ** 2 / (2 * self.fluid.nu)
+
+    @property
+    def turbulent(self):
+        return self.turbulence.model != "none"
+
+    @property
+    def u_star(self):
+        """Shear velocity of uniform flow, u* = sqrt(g d S0)."""
+        return math.sqrt(max(self.fluid.gravity * self.flow.depth * self.flume.slope, 0.0))
+
+    def developed_shape(self, eta):
+        """u / U_mean of the developed flow at eta = y/d, for the 'developed' inflow and
+        start: eq. (20) (laminar) or, with a turbulence model, the smooth-wall log law
+        (u+ = y+ below y+ = 11.1) with u* = sqrt(g d S0), over its depth mean."""
+        if not self.turbulent:
+            return hydraulics.laminar_shape(eta)
+        d, us, nu = self.flow.depth, self.u_star, self.fluid.nu
+        u = hydraulics.log_law_profile(np.clip(eta, 0.0, 1.0) * d, us, nu)
+        return u / hydraulics.log_law_mean(d, us, nu)
+
+    def development_length(self, u_mean):
+        """Estimated development length from a uniform inflow: laminar (Durst et al.
+        2005) or, with a turbulence model, turbulent (see turbulent_development_length)."""
+        if self.turbulent:
+            return hydraulics.turbulent_development_length(self.flow.depth, u_mean,
+                                                           self.fluid.nu)
+        return hydraulics.development_length(self.flow.depth, u_mean, self.fluid.nu)
+
+    def to_dict(self):
+        return {k: {f.name: getattr(getattr(self, k), f.name)
+                    for f in dataclasses.fields(SECTIONS[k])
+                    if getattr(getattr(self, k), f.name) is not None}
+                for k in SECTIONS}

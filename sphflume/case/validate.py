@@ -1,0 +1,260 @@
+"""Reading a case: TOML and overrides, field-by-field checks, cross-field rules, and
+the remarks about a valid case."""
+
+import dataclasses
+import math
+import tomllib
+from pathlib import Path
+
+from ..hydraulics import log_law_mean
+from .fields import SECTIONS
+from .model import Case
+
+
+class CaseError(ValueError):
+    """Bad input: names the field, its value, and what is allowed."""
+
+    def __init__(self, key, value, allowed):
+        # one line whatever the input holds: odd keys are quoted, long values cut
+        key = key if key.isprintable() else repr(key)
+        text = repr(value)
+        text = text if len(text) <= 80 else text[:77] + "..."
+        allowed = "".join(c if c.isprintable() else repr(c)[1:-1] for c in str(allowed))
+        self.key, self.value, self.allowed = key, value, allowed
+        super().__init__(f"{key} = {text}: {allowed}")
+
+
+def _allowed(f):
+    md = f.metadata
+    if md["choices"]:
+        return "must be one of " + ", ".join(repr(c) for c in md["choices"])
+    parts = []
+    if md["lo"] is not None:
+        parts.append(("> " if md["lo_open"] else ">= ") + f"{md['lo']:g}")
+    if md["hi"] is not None:
+        parts.append(f"<= {md['hi']:g}")
+    unit = f" {md['unit']}" if md["unit"] and md["unit"] not in ("-", "dx") else ""
+    return "must be " + " and ".join(parts) + unit if parts else ""
+
+
+def _check(section, f, v):
+    key = f"{section}.{f.name}"
+    md = f.metadata
+    kind = md["kind"]
+    default = f.default if f.default is not dataclasses.MISSING else None
+    if kind == "dt":
+        if isinstance(v, str) and v == "auto":
+            return v
+        if isinstance(v, bool) or not isinstance(v, (int, float)) or not (0 < v <= 1.0):
+            raise CaseError(key, v, "must be 'auto' or a time step in seconds, > 0 and <= 1")
+        return float(v)
+    if kind == list or isinstance(default, list):
+        if not isinstance(v, list) or any(
+                not isinstance(p, list) or len(p) != 2 or
+                any(isinstance(c, bool) or not isinstance(c, (int, float)) for c in p) for p in v):
+            raise CaseError(key, v, "must be a list of [x, y] points in m")
+        return [[float(a), float(b)] for a, b in v]
+    want = kind or type(default)
+    if want is bool:
+        if not isinstance(v, bool):
+            raise CaseError(key, v, "must be true or false")
+        return v
+    if want is str:
+        if not isinstance(v, str):
+            raise CaseError(key, v, _allowed(f) or "must be a string")
+        if md["choices"] and v not in md["choices"]:
+            raise CaseError(key, v, _allowed(f))
+        return v
+    if want is int:
+        if isinstance(v, bool) or not isinstance(v, int):
+            raise CaseError(key, v, "must be an integer; " + _allowed(f))
+    elif isinstance(v, bool) or not isinstance(v, (int, float)):
+        raise CaseError(key, v, "must be a number; " + _allowed(f))
+    if isinstance(v, float) and not math.isfinite(v):
+        raise CaseError(key, v, "must be finite; " + _allowed(f))
+    lo, hi = md["lo"], md["hi"]
+    if lo is not None and (v < lo or (md["lo_open"] and v == lo)) or hi is not None and v > hi:
+        raise CaseError(key, v, _allowed(f))
+    return int(v) if want is int else float(v)
+
+
+def parse_value(text):
+    """A --set value: TOML syntax (1e-3, true, "x", [1, 2]) or a bare string."""
+    try:
+        return tomllib.loads(f"v = {text}")["v"]
+    except tomllib.TOMLDecodeError:
+        return text
+
+
+def apply_overrides(data, overrides):
+    """Apply 'section.key=value' strings onto a raw case dict."""
+    for item in overrides:
+        if "=" not in item:
+            raise CaseError("--set", item, "must be section.key=value, e.g. flow.depth=0.15")
+        key, text = item.split("=", 1)
+        key = key.strip()
+        if key.count(".") != 1:
+            raise CaseError("--set", item, "key must be section.key, e.g. numerics.dt")
+        sec, name = key.split(".")
+        data.setdefault(sec, {})
+        if not isinstance(data[sec], dict):
+            raise CaseError(sec, data[sec], "must be a table")
+        data[sec][name] = parse_value(text.strip())
+    return data
+
+
+def from_dict(data):
+    """Validate a raw dict into a Case (field by field, then cross-field rules)."""
+    if not isinstance(data, dict):
+        raise CaseError("case", data, "must be a TOML table")
+    for sec in data:
+        if sec not in SECTIONS:
+            raise CaseError(sec, "...", "unknown section; allowed: " + ", ".join(SECTIONS))
+    parts = {}
+    for sec, cls in SECTIONS.items():
+        raw = data.get(sec, {})
+        if not isinstance(raw, dict):
+            raise CaseError(sec, raw, "must be a table [" + sec + "]")
+        fields = {f.name: f for f in dataclasses.fields(cls)}
+        for name in raw:
+            if name not in fields:
+                raise CaseError(f"{sec}.{name}", raw[name],
+                                "unknown field; allowed: " + ", ".join(fields))
+        vals = {name: _check(sec, fields[name], v) for name, v in raw.items()}
+        parts[sec] = cls(**vals)
+    return resolve(Case(**parts))
+
+
+def resolve(c):
+    """Fill derived defaults and check cross-field rules."""
+    fl, flow, num = c.flume, c.flow, c.numerics
+    if flow.depth >= fl.height:
+        raise CaseError("flow.depth", flow.depth, f"must be below flume.height = {fl.height:g} m")
+    if flow.depth / num.dx < 8 - 1e-9:
+        raise CaseError("numerics.dx", num.dx, f"must give at least 8 particles across "
+                        f"flow.depth = {flow.depth:g} m (dx <= {flow.depth / 8:g})")
+    u = flow.feed_velocity
+    length = fl.length
+    if fl.type == "channel":
+        if fl.slope <= 0 and u is None:
+            raise CaseError("flow.feed_velocity", None, "must be given when flume.slope <= 0 "
+                            "(eq. 20 needs a positive slope)")
+        if u is None:
+            u = log_law_mean(flow.depth, c.u_star, c.fluid.nu) if c.turbulent else 2.0 / 3.0 * c.u_max
+        if length is None:
+            length = c.development_length(max(u, 1e-12)) + fl.measured_length
+            length = math.ceil(length / num.dx) * num.dx
+        if length < 8 * c.h:
+            raise CaseError("flume.length", length, f"must be at least 8 h = {8 * c.h:g} m")
+    else:
+        u = 0.0 if u is None else u
+        if length is None:
+            raise CaseError("flume.length", None, "must be given for a tank")
+    section = c.output.section
+    if section is None:
+        section = (length - fl.measured_length / 2) if fl.type == "channel" else length / 2
+    if not 0 < section < length:
+        raise CaseError("output.section", section, f"must lie inside the flume, 0 < x < {length:g} m")
+    window = c.output.average_window
+    if window is None:
+        window = min(0.2 * c.run.t_end, 5.0)
+    if window > c.run.t_end:
+        raise CaseError("output.average_window", window,
+                        f"must not exceed run.t_end = {c.run.t_end:g} s")
+    if c.output.interval > c.run.t_end:
+        raise CaseError("output.interval", c.output.interval,
+                        f"must not exceed run.t_end = {c.run.t_end:g} s")
+    if c.output.checkpoint_interval is not None and c.output.checkpoint_interval > c.run.t_end:
+        raise CaseError("output.checkpoint_interval", c.output.checkpoint_interval,
+                        f"must not exceed run.t_end = {c.run.t_end:g} s")
+    buffer = c.outflow.buffer if c.outflow.buffer is not None else 3 * c.h
+    if buffer <= 2 * c.h:
+        raise CaseError("outflow.buffer", buffer, f"must be longer than 2 h = {2 * c.h:g} m")
+    if flow.inflow_profile == "developed" and c.inflow.treatment != "buffer":
+        raise CaseError("flow.inflow_profile", flow.inflow_profile,
+                        "'developed' needs inflow.treatment = 'buffer' (a wall piston moves as "
+                        "one block)")
+    if c.bed.wall_function != "none" and c.bed.treatment != "mirror":
+        raise CaseError("bed.wall_function", c.bed.wall_function,
+                        f"needs bed.treatment = 'mirror' (a free-slip mirror bed), not "
+                        f"{c.bed.treatment!r}: the no-slip beds have their own friction")
+    fsd = c.pressure.fs_interior_divergence
+    if fsd is None:
+        fsd = 1.8 if c.bed.treatment != "dummy" else 3.0
+    comps = num.surface_filter_components
+    if comps == "auto":
+        comps = "both" if c.turbulent else "vertical"
+    if isinstance(num.dt, float) and num.dt < num.dt_min:
+        raise CaseError("numerics.dt", num.dt, f"must be >= numerics.dt_min = {num.dt_min:g} s")
+    if fl.bed:
+        xs = [p[0] for p in fl.bed]
+        if any(b <= a for a, b in zip(xs, xs[1:])):
+            raise CaseError("flume.bed", fl.bed, "x must increase along the polyline")
+    return dataclasses.replace(
+        c,
+        flume=dataclasses.replace(fl, length=float(length)),
+        flow=dataclasses.replace(flow, feed_velocity=float(u)),
+        output=dataclasses.replace(c.output, section=float(section), average_window=float(window)),
+        outflow=dataclasses.replace(c.outflow, buffer=float(buffer)),
+        numerics=dataclasses.replace(num, surface_filter_components=comps),
+        pressure=dataclasses.replace(c.pressure, fs_interior_divergence=float(fsd)),
+    )
+
+
+def load(path, overrides=()):
+    """Read, override and validate a case file."""
+    p = Path(path)
+    if not p.is_file():
+        raise CaseError("case file", str(path), "no such file")
+    try:
+        data = tomllib.loads(p.read_text())
+    except OSError as e:
+        raise CaseError("case file", str(path), f"cannot be read ({e.strerror})") from None
+    except (tomllib.TOMLDecodeError, UnicodeDecodeError) as e:
+        raise CaseError("case file", str(path), f"is not valid TOML ({e})") from None
+    data = apply_overrides(data, overrides)
+    data.setdefault("case", {}).setdefault("name", p.stem)
+    return from_dict(data)
+
+
+def warnings_for(c):
+    """Non-fatal remarks about a valid case (printed by the runner)."""
+    out = []
+    # a developed inflow has no development zone
+    if (c.flume.type == "channel" and c.fluid.nu > 0 and c.flow.feed_velocity > 0
+            and c.flow.inflow_profile == "uniform"):
+        ldev = c.development_length(c.flow.feed_velocity)
+        if c.output.section < ldev:
+            src = "turbulent, 4.4 Re^(1/6) D" if c.turbulent else "Durst et al. 2005"
+            out.append(f"output.section = {c.output.section:g} m lies inside the estimated "
+                       f"development zone ({ldev:.2f} m, {src}): the profile "
+                       "will not be developed")
+    if c.flume.type == "channel" and c.flow.feed_velocity > 0:
+        # the profile window must see fluid that entered through the inlet
+        transit = c.output.section / c.flow.feed_velocity
+        if c.run.t_end - c.output.average_window < transit:
+            out.append(f"run.t_end = {c.run.t_end:g} s: the averaging window starts at "
+                       f"{c.run.t_end - c.output.average_window:g} s, before the inflow's "
+                       f"fluid reaches the section (x = {c.output.section:g} m at "
+                       f"{c.flow.feed_velocity:.3g} m/s: {transit:.1f} s); the profile is "
+                       "the initial fill's")
+    if c.turbulence.model == "mixing-length" and c.bed.treatment == "dummy":
+        # the first row's l^2 |S|, its |S| taken against the no-slip wall's zero velocity,
+        # becomes the bed stress (measured on turbulent-d010: the flow carried 200% of
+        # g S0 (d - y) and the flume filled up); the mirror's wall function sets u*^2
+        out.append("turbulence.model = 'mixing-length' over bed.treatment = 'dummy': the "
+                   "closure's stress at the first row acts on the no-slip wall and drags "
+                   "the flow (measured: 2x the uniform flow's shear stress, the depth "
+                   "rising); use bed.treatment = 'mirror' with bed.wall_function = 'log-law'")
+    return out
+
+
+def field_table():
+    """Markdown table of every field (for the README)."""
+    rows = ["| key | default | unit | allowed | meaning |", "|---|---|---|---|---|"]
+    for sec, cls in SECTIONS.items():
+        for f in dataclasses.fields(cls):
+            d = f.default if f.default is not dataclasses.MISSING else f.default_factory()
+            rows.append(f"| `{sec}.{f.name}` | {'derived' if d is None else repr(d)} | "
+                        f"{f.metadata['unit']} | {_allowed(f)} | {f.metadata['doc']} |")
+    return "\n".join(rows)

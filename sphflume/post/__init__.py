@@ -1,0 +1,1 @@
+"""Post-processing: interpolation, section profiles, the stress budget, run folders."""

@@ -1,0 +1,74 @@
+"""The measured section: the time-averaged velocity and pressure profile at
+x = output.section, and the reference it is judged against."""
+
+import numpy as np
+
+from ..hydraulics import laminar_profile, power_law_profile
+from ..particles import FLUID, OUTFLOW
+from .interpolation import interpolate
+from .profiles import power_law_amplitude, profile_points
+
+
+class ProfileSampler:
+    """Time average of the velocity profile at x = section (MLS kernel interpolation
+    of the fluid velocity at the particle-row heights), over the final window."""
+
+    def __init__(self, case, geometry):
+        self.case = case
+        dx = case.numerics.dx
+        bed = float(geometry.bed_height(case.output.section))
+        self.points, self.y = profile_points(case.output.section, geometry.depth, dx, bed)
+        self.t_start = case.run.t_end - case.output.average_window
+        self.next_t = self.t_start
+        self.sum = np.zeros((self.y.size, 2))
+        self.sum_p = np.zeros(self.y.size)
+        self.n = 0
+
+    def profile(self, sim):
+        """Instantaneous (u, v, p) at the sample points."""
+        P = sim.parts
+        return self.interpolate(P.kind, P.pos, P.rho, np.column_stack([P.vel, P.p]))
+
+    def interpolate(self, kind, pos, rho, values):
+        """MLS kernel interpolation of the flow particles' (N, k) values at the sample
+        points (a run's state or a snapshot's arrays)."""
+        f = (kind == FLUID) | (kind == OUTFLOW)
+        c = self.case
+        vol = c.fluid.rho0 * c.numerics.dx ** 2 / rho[f]
+        return interpolate(pos[f], vol, values[f], self.points, c.h, "mls")
+
+    def maybe_sample(self, sim):
+        if sim.t + 1e-12 < self.next_t:
+            return
+        res = self.profile(sim)
+        if sim.t + 1e-12 >= self.t_start:
+            ok = np.isfinite(res[:, 0])
+            self.sum[ok] += res[ok, :2]
+            self.sum_p[ok] += res[ok, 2]
+            self.n += 1
+            self.next_t = sim.t + self.case.output.average_every
+
+    def state(self):
+        """The accumulators, for a checkpoint (JSON: floats round-trip exactly)."""
+        return dict(sum=self.sum.tolist(), sum_p=self.sum_p.tolist(), n=self.n,
+                    next_t=self.next_t, t_start=self.t_start)
+
+    def restore(self, s):
+        if abs(s.get("t_start", self.t_start) - self.t_start) > 1e-9:
+            return  # run.t_end was extended: the window moved, start its average afresh
+        self.sum, self.sum_p = np.array(s["sum"]), np.array(s["sum_p"])
+        self.n, self.next_t = s["n"], s["next_t"]
+
+    def mean(self):
+        if self.n == 0:
+            return None
+        return self.sum / self.n, self.sum_p / self.n
+
+
+def reference_profile(case, y, depth, u):
+    """The reference a channel profile is judged against: eq. (20) (laminar) or, with
+    a turbulence model, the smooth-bed power law eq. (21) with m = 6 and the U_max
+    that fits the computed profile best (the paper's Fig. 6-7 compare U/U_max)."""
+    if case.turbulent:
+        return power_law_profile(y, depth, power_law_amplitude(y, u, depth, 6.0), 6.0)
+    return laminar_profile(y, depth, case.u_max)

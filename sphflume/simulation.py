@@ -1,0 +1,216 @@
+"""The run state and the ISPH time step (the projection method, eqs. 5-12)."""
+
+import math
+
+import numpy as np
+
+from . import boundaries, turbulence
+from .advection import Advection
+from .free_surface import FreeSurface
+from .geometry import build
+from .hydrostatic import make_split
+from .momentum import Momentum
+from .neighbourhood import neighbourhood
+from .particles import FLUID, MIRROR, OUTFLOW, PARKED
+from .ppe_solver import PressureSolver
+from .projection import Projection
+
+
+class SimulationError(RuntimeError):
+    """A numerical failure: names the condition, the step and the time."""
+
+
+class Simulation:
+    """A case's particles, its boundaries and models, and the step that advances them."""
+
+    def __init__(self, case):
+        self.case = case
+        self.parts, self.geometry = build(case)
+        self.dx, self.h, self.rho0 = case.numerics.dx, case.h, case.fluid.rho0
+        self.m = self.rho0 * self.dx ** 2
+        self.t, self.step_no, self.dt = 0.0, 0, None
+        self.acc_max = math.hypot(*case.gvec)
+        self.bed = boundaries.make_bed(case, self.geometry)
+        self.inflow = boundaries.make_inflow(case, self.geometry)
+        self.outflow = boundaries.make_outflow(case, self.geometry)
+        self.turbulence = turbulence.make_model(case, self.geometry)
+        self.split = make_split(case, self.geometry)
+        self.free_surface = FreeSurface(case)
+        self.momentum = Momentum(case)
+        pc = case.pressure
+        self.ppe = PressureSolver(pc.solver, pc.tol, pc.maxiter, pc.rebuild_every, pc.amg)
+        self.projection = Projection(case, self.ppe, self.momentum.gradient, self.free_surface)
+        self.advection = Advection(case)
+        self.n_fluid0 = self.fluid_count()
+        self.lost = 0
+
+    def step(self):
+        """One step of the projection method; returns dt."""
+        P, bed = self.parts, self.bed
+        self.keep_in_cell_order()
+        dt = self.dt = self.time_step()
+        # 1. neighbours at r_t, density eq. (14), free surface
+        bed.update_ghosts(P)
+        f = neighbourhood(P, bed, self.free_surface, self.h, self.m, self.rho0)
+        # 2. predictor eqs. (5)-(7)
+        ustar = self.momentum.predictor(P, f, dt, self.turbulence, bed, self.split)
+        # 3. PPE eq. (12)
+        p = self.projection(P, f, ustar, dt, self.step_no, bed, self.inflow, self.split)
+        # 4. corrector eqs. (8)-(9)
+        unew = self.momentum.corrector(P, f, ustar, p, dt, bed)
+        # 5. positions eq. (10), XSPH, shifting
+        newpos = self.advection(P, f, unew, dt)
+        self.inflow.damp(P, unew, dt)
+        a = (unew[f.fluid] - P.vel[f.fluid]) / dt
+        self.acc_max = float(np.sqrt((a ** 2).sum(1)).max()) if a.size else 0.0
+        P.vel, P.pos = unew, newpos
+        bed.keep_out(P)
+        # 6. boundaries: feed, drain, and the particles that escaped
+        self.inflow.advance(P, self.t, dt)
+        self.outflow.update(P, self.inflow.discharge(self.t + dt), dt)
+        self.remove_escaped()
+        self.t += dt
+        self.step_no += 1
+        self.check_health()
+        return dt
+
+    def time_step(self):
+        """Fixed dt, or the adaptive limit min(CFL, viscous, force, dt_max)."""
+        num = self.case.numerics
+        if num.dt != "auto":
+            return num.dt
+        v = self.parts.vel[self.parts.kind == FLUID]
+        umax = max(float(np.sqrt((v ** 2).sum(1)).max()) if v.size else 0.0,
+                   self.case.flow.feed_velocity, 1e-6)
+        nu_t = self.turbulence.nu_t
+        nu = self.case.fluid.nu + (float(nu_t.max()) if nu_t.size else 0.0)
+        dt = min(num.cfl * self.h / umax,
+                 0.125 * self.h ** 2 / nu,
+                 0.25 * math.sqrt(self.h / max(self.acc_max, 1e-9)),
+                 num.dt_max)
+        if dt < num.dt_min:
+            raise SimulationError(f"dt = {dt:.3e} s fell below numerics.dt_min at step "
+                                  f"{self.step_no}, t = {self.t:.4f} s")
+        return dt
+
+    def keep_in_cell_order(self):
+        """Every numerics.reorder_every steps, sort the slots after the bed and piston by
+        cell of size 2h (x-major, parked slots last): the flow shears and the inflow
+        refills freed slots, so without it neighbours drift apart in memory and every
+        pair loop and sparse product slows (laminar-d010 after 40 s: the AMG set-up took
+        6x its time at the start). The PPE ordering changes, so the next solve builds a
+        new hierarchy."""
+        k = self.case.numerics.reorder_every
+        P, nb0 = self.parts, self.parts.n_boundary
+        if not k or self.step_no % k or self.step_no == 0 or P.n == nb0:
+            return
+        ghosts = P.kind == MIRROR
+        if ghosts.any():  # remade at the next update
+            P.remove(ghosts)
+        x, y = P.pos[nb0:, 0], P.pos[nb0:, 1]
+        cell = 2.0 * self.h
+        cx = np.floor((x - x.min()) / cell).astype(np.int64)
+        cy = np.floor((y - y.min()) / cell).astype(np.int64)
+        key = cx * (int(cy.max()) + 1) + cy
+        key[P.kind[nb0:] == PARKED] = np.iinfo(np.int64).max
+        order = nb0 + np.argsort(key, kind="stable")
+        for name in P.ARRAYS:
+            getattr(P, name)[nb0:] = getattr(P, name)[order]
+        inv = np.arange(P.n)
+        inv[order] = np.arange(nb0, P.n)
+        moved = P.partner >= nb0
+        P.partner[moved] = inv[P.partner[moved]]
+        nu_t = self.turbulence.nu_t
+        if nu_t.size == P.n:
+            nu_t[nb0:] = nu_t[order]
+        self.ppe.invalidate()
+
+    # health ------------------------------------------------------------
+    def remove_escaped(self):
+        """Fluid that crossed the bed or a wall (a leak) or left the computational box
+        (thrown over a wall, past the end of the bed) stops the run, or, with
+        numerics.leak = 'count', is removed and counted as lost (so that it cannot
+        stretch the cell grid)."""
+        P, geo = self.parts, self.geometry
+        x, y = P.pos[:, 0], P.pos[:, 1]
+        fl = (P.kind == FLUID) | (P.kind == OUTFLOW)
+        top = geo.surface + self.case.flume.height
+        out = fl & ((x < geo.x_min - 2 * self.h) | (x > geo.x_max + 2 * self.h)
+                    | (y > top) | (y < geo.y_min - 2 * self.h))
+        # through the bed (below the wall row's centre line, the bed line - dx/2), or
+        # through the upstream or downstream end
+        through = y < geo.bed_height(x) - 0.5 * self.dx
+        through |= self.inflow.behind(P) | self.outflow.behind(P)
+        leak = fl & ~out & through
+        bad = out | leak
+        if not bad.any():
+            return
+        if self.case.numerics.leak == "stop":
+            if leak.any():
+                self._fatal("leak: fluid crossed the bed or a wall", leak)
+            self._fatal("fluid left the computational domain", out)
+        P.remove(bad)
+        self.lost += int(bad.sum())
+
+    def check_health(self):
+        """Every step: NaN/inf in the state, and the particle accounting (created by the
+        inflow, deleted at the outflow, lost, in the domain) must balance exactly."""
+        P = self.parts
+        bad = ~np.isfinite(P.pos).all(1) | ~np.isfinite(P.vel).all(1) | ~np.isfinite(P.p)
+        if bad.any():
+            self._fatal("NaN/inf in the particle state", bad)
+        acc = self.accounting()
+        if acc["particle_balance"] != 0:
+            raise SimulationError(
+                f"particle accounting broken at step {self.step_no}, t = {self.t:.6g} s: "
+                f"initial {acc['particles_initial']} + created {acc['particles_created']} - "
+                f"deleted {acc['particles_deleted']} - lost {acc['particles_lost']} != "
+                f"{acc['particles_now']} in the domain")
+
+    def _fatal(self, condition, mask):
+        """Stop the run: the condition, the step, the time, and the first few particles."""
+        P = self.parts
+        idx = np.flatnonzero(mask)[:3]
+        where = ", ".join(f"id {int(P.pid[i])} at ({P.pos[i, 0]:.4g}, {P.pos[i, 1]:.4g}) m"
+                          for i in idx)
+        raise SimulationError(f"{condition} at step {self.step_no}, t = {self.t:.6g} s: "
+                              f"{int(mask.sum())} particle(s), {where}")
+
+    # what a run reports ----------------------------------------------------
+    @property
+    def n_active(self):
+        """Particles of the flow and its boundaries (mirror ghosts not counted)."""
+        return int(np.count_nonzero(self.parts.physical()))
+
+    def fluid_count(self):
+        k = self.parts.kind
+        return int(np.count_nonzero((k == FLUID) | (k == OUTFLOW)))
+
+    def point_fields(self):
+        """Per-particle fields beyond the state, for the snapshots (N,)."""
+        if not self.case.turbulent:
+            return {}
+        return {"eddy_viscosity": self.turbulence.eddy_viscosity(self.parts.n)}
+
+    def accounting(self):
+        created, deleted = self.inflow.created, self.outflow.deleted
+        now = self.fluid_count()
+        return dict(particles_initial=self.n_fluid0, particles_created=created,
+                    particles_deleted=deleted, particles_lost=self.lost, particles_now=now,
+                    particle_balance=self.n_fluid0 + created - deleted - self.lost - now,
+                    mass_in_kg_per_m=created * self.m, mass_out_kg_per_m=deleted * self.m,
+                    mass_change_kg_per_m=(now - self.n_fluid0) * self.m)
+
+    # checkpoint state ------------------------------------------------------
+    def components(self):
+        """The stateful parts of a run, by name (each has state() and set_state())."""
+        return dict(parts=self.parts, ppe=self.ppe, bed=self.bed, inflow=self.inflow,
+                    outflow=self.outflow, turbulence=self.turbulence)
+
+    def state(self):
+        return dict(t=self.t, step_no=self.step_no, dt=self.dt, acc_max=self.acc_max,
+                    n_fluid0=self.n_fluid0, lost=self.lost)
+
+    def set_state(self, s):
+        self.t, self.step_no, self.dt = float(s["t"]), int(s["step_no"]), s["dt"]
+        self.acc_max, self.n_fluid0, self.lost = s["acc_max"], int(s["n_fluid0"]), int(s["lost"])
