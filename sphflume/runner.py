@@ -264,7 +264,7 @@ def _finish(case, sim, sampler, out, wall, particle_steps):
             except ValueError:  # no snapshot in the window: no budget
                 pass
     else:
-        g = abs(sim.gy)
+        g = abs(case.gvec[1])
         p_ref = hydrostatic(sampler.points[:, 1], sim.geometry.surface, case.fluid.rho0, g)
         l2, linf = profile_errors(pm, p_ref)
         depth = sim.geometry.depth

@@ -94,15 +94,19 @@ class Simulation:
         return dt
 
     def keep_in_cell_order(self):
-        """Every numerics.reorder_every steps, sort the slots after the bed and piston by
-        cell of size 2h (x-major, parked slots last): the flow shears and the inflow
-        refills freed slots, so without it neighbours drift apart in memory and every
-        pair loop and sparse product slows (laminar-d010 after 40 s: the AMG set-up took
-        6x its time at the start). The PPE ordering changes, so the next solve builds a
-        new hierarchy."""
+        """Every numerics.reorder_every steps: reorder()."""
         k = self.case.numerics.reorder_every
+        if k and self.step_no % k == 0 and self.step_no > 0:
+            self.reorder()
+
+    def reorder(self):
+        """Sort the slots after the bed and piston by cell of size 2h (x-major, parked
+        slots last): the flow shears and the inflow refills freed slots, so without it
+        neighbours drift apart in memory and every pair loop and sparse product slows
+        (laminar-d010 after 40 s: the AMG set-up took 6x its time at the start). The PPE
+        ordering changes, so the next solve builds a new hierarchy."""
         P, nb0 = self.parts, self.parts.n_boundary
-        if not k or self.step_no % k or self.step_no == 0 or P.n == nb0:
+        if P.n == nb0:
             return
         ghosts = P.kind == MIRROR
         if ghosts.any():  # remade at the next update

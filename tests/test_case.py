@@ -8,7 +8,8 @@ import numpy as np
 import pytest
 
 from sphflume import case as C
-from sphflume.solver import free_surface_flags
+from sphflume.free_surface import FreeSurface
+from sphflume.hydraulics import development_length
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -23,8 +24,8 @@ def test_laminar_defaults_are_derived():
     c = C.load(ROOT / "cases" / "laminar-d010.toml")
     assert c.u_max == pytest.approx(9.81 * 4e-4 * 0.01 / 2e-4)
     assert c.flow.feed_velocity == pytest.approx(2 / 3 * c.u_max)
-    ldev = C.development_length(0.1, c.flow.feed_velocity, 1e-4)
-    assert ldev == pytest.approx(2.33, abs=0.01)  # FLUME-NOTES: about 2.3 m
+    ldev = development_length(0.1, c.flow.feed_velocity, 1e-4)
+    assert ldev == pytest.approx(2.33, abs=0.01)  # Durst et al. (2005): about 2.3 m
     assert c.flume.length == pytest.approx(ldev + 1.2, abs=0.005)
     assert c.output.section == pytest.approx(c.flume.length - 0.6)
 
@@ -73,9 +74,9 @@ def test_cli_bad_input_is_one_line_exit_2(tmp_path):
         assert len(r.stderr.strip().splitlines()) == 1, r.stderr
 
 
-def test_readme_documents_every_field():
-    readme = (ROOT / "README.md").read_text()
-    assert C.field_table() in readme, "README field table is stale: paste `sphflume fields`"
+def test_docs_list_every_field():
+    page = (ROOT / "docs" / "fields.md").read_text()
+    assert C.field_table() in page, "docs/fields.md is stale: paste `sphflume fields`"
 
 
 def test_development_warning_only_for_a_uniform_inflow():
@@ -107,13 +108,14 @@ def test_full_kernel_exception_is_the_mirror_beds_only():
     assert over.pressure.fs_interior_divergence == 1.9
     divr = np.array([1.4, 1.7, 1.85, 1.95, 1.95])
     rho = np.array([990.0, 940.0, 940.0, 940.0, 990.0])
-    assert free_surface_flags(divr, rho, 1000.0, lam.pressure).tolist() == [1, 1, 1, 1, 0]
-    assert free_surface_flags(divr, rho, 1000.0, mir.pressure).tolist() == [1, 1, 0, 0, 0]
+    fluid, solved = np.zeros(5, np.int8), np.ones(5, bool)
+    assert FreeSurface(lam).flags(divr, rho, fluid, solved).tolist() == [1, 1, 1, 1, 0]
+    assert FreeSurface(mir).flags(divr, rho, fluid, solved).tolist() == [1, 1, 0, 0, 0]
 
 
 def test_mixing_length_over_the_fixed_wall_warns():
-    """The mixing length's first-row stress over a no-slip wall over-drags the flow (session
-    10): a warning names the combination and the remedy; the shipped mirror case gets none."""
+    """The mixing length's first-row stress over a no-slip wall over-drags the flow
+    (measured): a warning names the combination and the remedy; the shipped mirror case gets none."""
     c = C.load(ROOT / "cases" / "turbulent-d010.toml", ["turbulence.model=mixing-length"])
     assert any("bed.treatment = 'mirror'" in w for w in C.warnings_for(c))
     assert not any("mixing-length" in w for w in C.warnings_for(C.load(ROOT / "cases" / "loglaw-d010.toml")))

@@ -1,13 +1,16 @@
 """A short, coarse laminar flume: the piston melts, the outflow deletes, the bed
 slows the flow, and every particle is accounted for."""
 
+from pathlib import Path
+
 import numpy as np
 import pytest
 
 from sphflume import case as C
 from sphflume.runner import run
 
-from test_case import ROOT
+ROOT = Path(__file__).resolve().parents[1]
+
 
 
 @pytest.fixture(scope="module")
@@ -87,7 +90,7 @@ def test_budget_of_the_laminar_flume(flume, capsys):
     assert "uniform flow's shear" in capsys.readouterr().out
     # the summary's share is the default budget's (0.5 m reach, last window); developing
     # from the plug the flume carries less than a uniform flow (measured 41% at 4 s)
-    from sphflume.runner import stress_budget
+    from sphflume.post.run_folder import stress_budget
     assert s["shear_stress_carried"] == round(stress_budget(out)[1]["carried_fraction"], 4)
     assert 0.1 < s["shear_stress_carried"] < 0.9
     assert main(["budget", str(out), "--reach", "-1"]) == 2

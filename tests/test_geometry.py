@@ -2,16 +2,15 @@ import numpy as np
 
 from sphflume import case as C
 from sphflume.geometry import bed_height, build
-from conftest import channel_case
 from sphflume.particles import DUMMY, FLUID, INFLOW_DUMMY, INFLOW_WALL, OUTFLOW, WALL
 
 
-def _case(**over):
+def _case(channel_case, **over):
     return channel_case(**over)
 
 
-def test_flat_channel_layers_and_piston():
-    c = _case()
+def test_flat_channel_layers_and_piston(channel_case):
+    c = _case(channel_case)
     P, info = build(c)
     dx = 0.01
     walls, dummies = P.pos[P.kind == WALL], P.pos[P.kind == DUMMY]
@@ -28,11 +27,11 @@ def test_flat_channel_layers_and_piston():
     assert np.all(P.vel[P.kind == FLUID, 0] == c.flow.feed_velocity)
 
 
-def test_polyline_bed_puts_boundary_below_and_fluid_above():
+def test_polyline_bed_puts_boundary_below_and_fluid_above(channel_case):
     bed = [[0.0, 0.0], [0.3, 0.0], [0.45, -0.05], [0.6, -0.05], [0.75, 0.0], [1.0, 0.0]]
-    c = _case(flume={"bed": bed})
+    c = _case(channel_case, flume={"bed": bed})
     P, info = build(c)
-    poly = info["poly"]
+    poly = info.poly
     b = np.arange(P.n) < P.n_boundary
     bedb = b & ((P.kind == WALL) | (P.kind == DUMMY))
     assert np.all(P.pos[bedb, 1] < bed_height(poly, P.pos[bedb, 0]))
@@ -50,4 +49,4 @@ def test_tank_has_walls_on_three_sides():
     w = P.pos[P.kind == WALL]
     assert np.isclose(w[:, 0].min(), -0.005) and np.isclose(w[:, 0].max(), 0.405)
     assert (P.kind == FLUID).sum() == 40 * 20
-    assert info["piston"] is None
+    assert info.piston is None

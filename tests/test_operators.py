@@ -2,9 +2,10 @@ import numpy as np
 import pytest
 
 from sphflume import operators as op
-from sphflume.pressure import DIRICHLET, UNKNOWN, assemble
+from sphflume.neighbours import find_neighbours
+from sphflume.particles import FLUID, WALL
+from sphflume.ppe import DIRICHLET, UNKNOWN, assemble
 
-from conftest import Cloud
 
 
 def _corrected(c):
@@ -13,8 +14,8 @@ def _corrected(c):
     return c.inner | ~np.all(c.L == [1.0, 0.0, 0.0, 1.0], axis=1)
 
 
-def test_neighbour_list_is_symmetric_and_complete():
-    c = Cloud(n=12, jitter=0.2)
+def test_neighbour_list_is_symmetric_and_complete(make_cloud):
+    c = make_cloud(n=12, jitter=0.2)
     nb = c.nb
     pairs = {(a, int(b)) for a in range(len(c.pos)) for b in nb.j[nb.indptr[a]:nb.indptr[a + 1]]}
     d = np.hypot(*(c.pos[:, None, :] - c.pos[None, :, :]).transpose(2, 0, 1))
@@ -22,16 +23,16 @@ def test_neighbour_list_is_symmetric_and_complete():
     assert pairs == brute
 
 
-def test_summation_density_of_a_lattice():
-    c = Cloud()
+def test_summation_density_of_a_lattice(make_cloud):
+    c = make_cloud()
     # eq. (14) on a square lattice with h = 1.2 dx: within 0.05% of rho0
     assert np.abs(c.rho[c.inner] / c.rho0 - 1).max() < 5e-4
     assert np.abs(c.divr[c.inner] - 2).max() < 0.02
 
 
 @pytest.mark.parametrize("jitter", [0.0, 0.1])
-def test_corrected_gradient_is_exact_for_linear_fields(jitter):
-    c = Cloud(jitter=jitter, seed=1)
+def test_corrected_gradient_is_exact_for_linear_fields(jitter, make_cloud):
+    c = make_cloud(jitter=jitter, seed=1)
     f = 3 * c.pos[:, 0] - 2 * c.pos[:, 1] + 7
     g = op.gradient_corrected(*c.args, c.nb.fij, c.vol, c.L, f)
     # wherever the correction applies, including the half kernels along the edges; it is
@@ -41,8 +42,8 @@ def test_corrected_gradient_is_exact_for_linear_fields(jitter):
     assert np.abs(g[ok] - [3, -2]).max() < 1e-9
 
 
-def test_symmetric_gradient_error_on_a_linear_field():
-    c = Cloud()
+def test_symmetric_gradient_error_on_a_linear_field(make_cloud):
+    c = make_cloud()
     f = 3 * c.pos[:, 0] - 2 * c.pos[:, 1]
     g = op.gradient_symmetric(*c.args, c.nb.fij, c.m, c.rho, f) * c.rho[:, None]
     err = np.abs(g[c.inner] - [3, -2]).max() / 3
@@ -72,16 +73,16 @@ def _laplacian(c, p):
     return -(A @ p - b)[c.inner] * c.rho0
 
 
-def test_ppe_laplacian_of_a_quadratic_on_a_lattice():
-    c = Cloud()
+def test_ppe_laplacian_of_a_quadratic_on_a_lattice(make_cloud):
+    c = make_cloud()
     p = c.pos[:, 0] ** 2 + c.pos[:, 1] ** 2
     lap = _laplacian(c, p)
     # eq. (18) on a regular lattice: measured error 1.9% (eta^2 = 0.01 h^2 and truncation)
     assert np.abs(lap / 4 - 1).max() < 0.025
 
 
-def test_viscous_term_of_a_quadratic_velocity():
-    c = Cloud()
+def test_viscous_term_of_a_quadratic_velocity(make_cloud):
+    c = make_cloud()
     n = len(c.pos)
     u = np.column_stack([c.pos[:, 1] ** 2, np.zeros(n)])
     kind = np.zeros(n, np.int8)
@@ -92,10 +93,44 @@ def test_viscous_term_of_a_quadratic_velocity():
     assert np.abs(acc[c.inner, 1]).max() < 1e-6
 
 
-def test_symmetric_pressure_force_conserves_momentum():
-    c = Cloud(n=20, jitter=0.25, seed=7)
+def test_symmetric_pressure_force_conserves_momentum(make_cloud):
+    c = make_cloud(n=20, jitter=0.25, seed=7)
     p = np.random.default_rng(2).uniform(0, 1000, len(c.pos))
     g = op.gradient_symmetric(*c.args, c.nb.fij, c.m, c.rho, p)
     force = (c.m * g).sum(0)
     scale = (c.m * np.abs(g)).sum(0)
     assert np.all(np.abs(force) < 1e-12 * scale)
+
+
+def _wall_and_fluid(lattice, dx=0.01, n=24):
+    pos = lattice(n, dx)
+    pos[:, 1] -= 3 * dx  # rows 0-2 below y = 0 are wall
+    kind = np.where(pos[:, 1] < 0, WALL, FLUID).astype(np.int8)
+    nb = find_neighbours(pos, 1.2 * dx)
+    rho = op.summation_density(nb.indptr, nb.wij, 1000 * dx * dx, 1.2 * dx)
+    vol = np.full(len(pos), dx * dx)
+    _, L, _ = op.geometry(nb.indptr, nb.j, nb.rx, nb.ry, nb.fij, vol)
+    return pos, kind, nb, vol, L, rho
+
+
+def test_wall_source_sees_only_the_fluid_flux(lattice):
+    pos, kind, nb, vol, L, _ = _wall_and_fluid(lattice)
+    args = (nb.indptr, nb.j, nb.rx, nb.ry, nb.fij, vol, L)
+    x = pos[:, 0]
+    top = (kind == WALL) & (pos[:, 1] > -0.01) & (x > 0.05) & (x < 0.19)  # top wall row, mid
+    # a wall sliding under the fluid (a piston over the bed) : the full divergence sees
+    # the velocity jump between walls, the fluid-relative one sees nothing
+    vel = np.zeros((len(pos), 2))
+    vel[(kind == WALL) & (x < 0.12), 0] = 0.13
+    full = op.divergence(*args, vel)
+    rel = op.wall_divergence(*args, vel, kind)
+    assert np.abs(full[top & (np.abs(x - 0.12) < 0.02)]).max() > 1.0
+    assert np.abs(rel[top]).max() < 1e-10
+    # fluid moving along the wall: no flux into it
+    vel = np.zeros((len(pos), 2))
+    vel[kind == FLUID, 0] = 0.13
+    assert np.abs(op.wall_divergence(*args, vel, kind)[top]).max() < 1e-10
+    # fluid approaching the wall at 1 cm/s: a compression (negative) at the wall
+    vel = np.zeros((len(pos), 2))
+    vel[kind == FLUID, 1] = -0.01
+    assert (op.wall_divergence(*args, vel, kind)[top] < -0.1).all()

@@ -2,13 +2,16 @@
 
 import json
 
+from pathlib import Path
+
 import numpy as np
 import pytest
 
 from sphflume import case as C
 from sphflume.runner import run
 
-from test_case import ROOT
+ROOT = Path(__file__).resolve().parents[1]
+
 
 
 @pytest.fixture(scope="module")
@@ -70,7 +73,7 @@ def test_a_drop_above_the_tank_falls_freely():
     import numpy as np
 
     from sphflume.particles import FLUID
-    from sphflume.solver import Simulation
+    from sphflume.simulation import Simulation
 
     c = C.load(ROOT / "cases" / "still-water.toml", ["numerics.dx=0.02", "numerics.dt=0.001"])
     sim = Simulation(c)

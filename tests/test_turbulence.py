@@ -68,19 +68,18 @@ def test_sps_stress_divergence_of_a_parabolic_shear(cloud):
 
 
 @pytest.mark.parametrize("model", ["none", "sps"])
-def test_sps_is_zero_or_not_in_the_predictor(model):
+def test_sps_is_zero_or_not_in_the_predictor(model, channel_case):
     """The case switch reaches the step: 'sps' gives a positive nu_T in a shear flow,
     'none' leaves it zero (the snapshots carry it as eddy_viscosity only with 'sps')."""
-    from conftest import channel_case
-    from sphflume.solver import Simulation
+    from sphflume.simulation import Simulation
     c = channel_case(turbulence={"model": model}, flow={"feed_velocity": 0.1})
     sim = Simulation(c)
     sim.parts.vel[sim.parts.kind == FLUID, 0] *= 1 + sim.parts.pos[sim.parts.kind == FLUID, 1]
     sim.step()
     if model == "sps":
-        assert sim.nu_t.max() > 0 and "eddy_viscosity" in sim.point_fields()
+        assert sim.turbulence.nu_t.max() > 0 and "eddy_viscosity" in sim.point_fields()
     else:
-        assert sim.nu_t.max() == 0 and sim.point_fields() == {}
+        assert sim.turbulence.eddy_viscosity(sim.parts.n).max() == 0 and sim.point_fields() == {}
 
 
 def test_mixing_length_carries_the_uniform_flow_stress():

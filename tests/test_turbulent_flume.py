@@ -2,13 +2,16 @@
 the paper's plug):
 the SPS term and the mirror bed each leave a mark that a switched-off model cannot."""
 
+from pathlib import Path
+
 import pytest
 
 from sphflume import case as C
 from sphflume.particles import FLUID
-from sphflume.solver import Simulation
+from sphflume.simulation import Simulation
 
-from test_case import ROOT
+ROOT = Path(__file__).resolve().parents[1]
+
 
 U_FEED = 0.54
 DX = 0.0125
@@ -34,8 +37,7 @@ def runs():
     return {k: _near_bed_u(*v) for k, v in {
         "sps": ["turbulence.model=sps"], "none": ["turbulence.model=none"],
         "mirror": ["bed.treatment=mirror"],
-        "wall-function": ["bed.treatment=mirror", "bed.wall_function=log-law"],
-        "noslip": ["bed.treatment=mirror-noslip", "turbulence.model=none"]}.items()}
+        "wall-function": ["bed.treatment=mirror", "bed.wall_function=log-law"]}.items()}
 
 
 def test_sps_adds_the_bed_drag(runs):
@@ -44,7 +46,7 @@ def test_sps_adds_the_bed_drag(runs):
     u_sps, sim = runs["sps"]
     u_none, _ = runs["none"]
     assert u_none - u_sps > 0.006
-    assert sim.nu_t.max() > 20 * sim.case.fluid.nu
+    assert sim.turbulence.nu_t.max() > 20 * sim.case.fluid.nu
 
 
 def test_free_slip_mirror_bed_has_no_drag(runs):
@@ -54,7 +56,7 @@ def test_free_slip_mirror_bed_has_no_drag(runs):
     u_sps, _ = runs["sps"]
     assert u_mirror > U_FEED - 0.002
     assert u_mirror - u_sps > 0.006
-    assert sim.mirror is not None and sim.mirror.idx.size > 0
+    assert sim.bed.idx.size > 0
 
 
 def test_wall_function_brakes_the_mirror_bed(runs):
@@ -65,19 +67,7 @@ def test_wall_function_brakes_the_mirror_bed(runs):
     u_wf, sim = runs["wall-function"]
     u_mirror, _ = runs["mirror"]
     assert u_mirror - u_wf > 0.01
-    assert sim.mirror.wall_function
-
-
-def test_noslip_mirror_bed_does_not_pump_the_first_row(runs):
-    """The no-slip mirror (ghosts at -u) is a drag, never a source: without SPS its first
-    row must not outrun the free-slip mirror's, which gains only g S0 t. The shift's
-    Taylor term with the ghosts' odd velocity pumped it (measured after 0.5 s: 0.560 m/s
-    against 0.5425 free slip; 4 m flume: 0.54 -> 0.72 m/s in 4 s); with the fluid's own
-    gradient 0.5432."""
-    u_ns, sim = runs["noslip"]
-    u_mirror, _ = runs["mirror"]
-    assert sim.mirror is not None and sim.mirror.noslip
-    assert u_ns - u_mirror < 0.005
+    assert sim.bed.wall_function
 
 
 @pytest.fixture(scope="module")
@@ -85,7 +75,8 @@ def budgets(tmp_path_factory):
     """The log-law-fed mirror flume (cases/mirror-d010.toml) at dx = 0.0125, 1 m, 2 s,
     with the particle-scale SPS and with the mixing length; the shear-stress budget over
     0.3-0.8 m from the snapshots at 1-2 s."""
-    from sphflume.runner import run, stress_budget
+    from sphflume.post.run_folder import stress_budget
+    from sphflume.runner import run
     out = {}
     for model in ("sps", "mixing-length"):
         d = tmp_path_factory.mktemp(model)

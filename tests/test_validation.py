@@ -1,13 +1,16 @@
 """Long validation runs (pytest -m validation): the paper's laminar cases at dx = 0.005 m
 run to a steady profile and compared with eq. (20). Each takes an hour or more on 2 cores."""
 
+from pathlib import Path
+
 import numpy as np
 import pytest
 
 from sphflume import case as C
 from sphflume.runner import run
 
-from test_case import ROOT
+ROOT = Path(__file__).resolve().parents[1]
+
 
 pytestmark = pytest.mark.validation
 

@@ -84,8 +84,8 @@ def stress_budget(run_dir, t0=None, reach=0.5, case=None, geometry=None):
     returns (budget dict, meta dict with the window, the sample count and the carried
     fraction). A finished simulation passes its own case and geometry, so that the
     folder's case.toml is not reloaded and the geometry not rebuilt."""
-    if case is None or info is None:
-        d, case, geo = _channel_run(run_dir, "--reach", reach, "m")
+    if case is None or geometry is None:
+        d, case, geometry = _channel_run(run_dir, "--reach", reach, "m")
     else:
         d = Path(run_dir)
     x1 = case.output.section

@@ -10,8 +10,12 @@ import subprocess
 import sys
 import time
 
+from pathlib import Path
+
 import numpy as np
 import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
 
 CASE = ["cases/laminar-d010.toml", "--set", "numerics.dx=0.0125", "--set", "flume.length=1.0",
         "--set", "run.t_end=3.0", "--set", "output.interval=0.5", "--set",
@@ -127,7 +131,7 @@ def test_an_unstable_run_stops_with_exit_3_and_a_good_checkpoint(tmp_path):
     assert s["status"] == "failed" and "step" in s["reason"]
     with np.load(d / "checkpoint.npz") as z:
         meta = json.loads(str(z["meta"]))
-        assert np.isfinite(z["pos"]).all() and np.isfinite(z["vel"]).all()
+        assert np.isfinite(z["parts.pos"]).all() and np.isfinite(z["parts.vel"]).all()
     assert meta["sim"]["t"] <= s["t_end_s"]  # the last good state, at or before the failing step
     assert (d / "vtu" / "failed.vtu").is_file()
 
@@ -135,7 +139,7 @@ def test_an_unstable_run_stops_with_exit_3_and_a_good_checkpoint(tmp_path):
 def test_a_leak_through_the_bed_is_fatal_or_counted():
     from sphflume import case as C
     from sphflume.particles import FLUID
-    from sphflume.solver import Simulation, SimulationError
+    from sphflume.simulation import Simulation, SimulationError
 
     over = [a for a in CASE[1:] if a != "--set" and a != "--quiet"]
     c = C.load(CASE[0], over)
@@ -145,7 +149,7 @@ def test_a_leak_through_the_bed_is_fatal_or_counted():
     sim.parts.pos[i, 1] = -0.02  # below the wall row: through the bed
     pid = int(sim.parts.pid[i])
     with pytest.raises(SimulationError, match=rf"leak.*step 0.*id {pid} at"):
-        sim._remove_escaped()
+        sim.remove_escaped()
     c2 = C.load(CASE[0], over + ["numerics.leak=count"])
     sim = Simulation(c2)
     sim.parts.pos[i, 1] = -0.02
@@ -192,30 +196,41 @@ def test_restart_from_another_runs_checkpoint(reference, tmp_path):
     assert r.returncode == 2 and "geometry" in r.stderr and "Traceback" not in r.stderr
 
 
-def test_checkpoint_between_coarse_refreshes_resumes_exactly(tmp_path):
-    """pressure.refresh_every = 3: a checkpoint taken between two refreshes holds the
-    matrix the coarse operators came from, so the restored solver continues bit for bit
-    (without it the states part within 6 steps)."""
+def test_checkpoint_between_amg_set_ups_resumes_exactly(tmp_path):
+    """A checkpoint taken between two AMG set-ups holds the matrix of the last one, so
+    the restored solver continues with the same hierarchy, bit for bit, on a mirror bed
+    with the inlet buffer and SPS (every stateful component: particles, PPE, bed,
+    inflow, outflow, turbulence)."""
     from sphflume import case as C
-    from sphflume import checkpoint
-    from sphflume.solver import Simulation
-    from test_case import ROOT
-    over = ["numerics.dx=0.0125", "flume.length=0.6", "output.section=0.3",
-            "pressure.refresh_every=3"]
-    c = C.load(ROOT / "cases" / "laminar-d010.toml", over)
+    from sphflume.io import checkpoint
+    from sphflume.simulation import Simulation
+    over = ["numerics.dx=0.0125", "flume.length=0.6", "output.section=0.3"]
+    c = C.load(ROOT / "cases" / "mirror-d010.toml", over)
     a = Simulation(c)
-    for _ in range(8):  # age 8 after the set-up at step 0: last refresh at age 6
+    for _ in range(8):  # age 8 after the set-up at step 0
         a.step()
-    assert a.ppe._A_coarse is not a.ppe._A[0]
     path = tmp_path / "checkpoint.npz"
     checkpoint.save(path, a, {})
     b = Simulation(c)
     checkpoint.load(path, b)
-    for _ in range(6):
+    assert b.ppe._age == 8 and b.inflow.created == a.inflow.created
+    for _ in range(15):  # past the next set-up (rebuild_every = 20)
         a.step()
         b.step()
         assert a.ppe.last_iterations == b.ppe.last_iterations
-    assert np.array_equal(a.parts.pos, b.parts.pos) and np.array_equal(a.parts.p, b.parts.p)
+    assert checkpoint.state_digest(a.parts) == checkpoint.state_digest(b.parts)
+    assert np.array_equal(a.turbulence.nu_t, b.turbulence.nu_t)
+    assert b.bed.reflections == a.bed.reflections
+
+
+def test_a_checkpoint_of_another_format_is_refused(tmp_path):
+    """A checkpoint of another format is named, not misread."""
+    import json as js
+    from sphflume.io import checkpoint
+    path = tmp_path / "checkpoint.npz"
+    np.savez(path, meta=np.array(js.dumps(dict(format=1, sim={"t": 1.0}))))
+    with pytest.raises(ValueError, match="format 1 is not 2"):
+        checkpoint.time_of(path)
 
 
 def test_a_finished_run_goes_on_with_t_end(reference, tmp_path):

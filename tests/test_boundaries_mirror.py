@@ -1,13 +1,16 @@
-"""The mirror-particle bed (Cummins & Rudman 1999; the paper's Appendix I)."""
+"""boundaries.mirror and boundaries.wall_function: the mirror-particle bed (Cummins &
+Rudman 1999; the paper's Appendix I) and its log-law wall function."""
+
+from types import SimpleNamespace
 
 import numpy as np
 import pytest
 
 from sphflume import operators as op
-from sphflume.boundaries import MirrorBed, reflect_across_polyline
+from sphflume.boundaries.mirror import MirrorBed, reflect_across_polyline
 from sphflume.neighbours import find_neighbours
 from sphflume.particles import FLUID, MIRROR, Particles
-from sphflume.pressure import MIRRORED, UNKNOWN, assemble
+from sphflume.ppe import MIRRORED, UNKNOWN, assemble
 
 DX = 0.01
 H = 1.2 * DX
@@ -60,8 +63,8 @@ def test_mirrors_give_a_full_kernel_at_the_bed(theta):
     has 78% of a full kernel."""
     pos, poly, t = _fluid_over_line(theta)
     P = _particles(pos, np.zeros_like(pos))
-    bed = MirrorBed(dict(poly=poly), _Case("mirror"))
-    bed.update(P)
+    bed = MirrorBed(_Case("mirror"), SimpleNamespace(poly=poly))
+    bed.update_ghosts(P)
     m = 1000.0 * DX ** 2
     nb = find_neighbours(P.pos, H)
     rho = op.summation_density(nb.indptr, nb.wij, m, H)
@@ -73,23 +76,20 @@ def test_mirrors_give_a_full_kernel_at_the_bed(theta):
     assert (rho0[near & (t < DX)] / 1000.0).max() < 0.8
 
 
-def test_mirror_velocity_free_slip_and_noslip():
+def test_mirror_velocity_is_free_slip():
+    """A ghost's velocity is its source's reflected: normal part reversed, tangential
+    kept (free slip)."""
     pos, poly, _ = _fluid_over_line(0.3)
     vel = np.tile([0.4, 0.1], (pos.shape[0], 1))
     n = np.array([-np.sin(0.3), np.cos(0.3)])
     tang = np.array([np.cos(0.3), np.sin(0.3)])
-    for treatment in ("mirror", "mirror-noslip"):
-        P = _particles(pos, vel)
-        bed = MirrorBed(dict(poly=poly), _Case(treatment))
-        bed.update(P)
-        vm = P.vel[bed.idx]
-        vs = vel[bed.src]
-        # the normal component is reversed by both; the tangential kept (free slip)
-        # or reversed (no-slip)
-        np.testing.assert_allclose(vm @ n, -(vs @ n), atol=1e-14)
-        sign = 1.0 if treatment == "mirror" else -1.0
-        np.testing.assert_allclose(vm @ tang, sign * (vs @ tang), atol=1e-14)
-        assert np.all(P.kind[bed.idx] == MIRROR) and np.all(P.pid[bed.idx] == -1)
+    P = _particles(pos, vel)
+    bed = MirrorBed(_Case("mirror"), SimpleNamespace(poly=poly))
+    bed.update_ghosts(P)
+    vm, vs = P.vel[bed.idx], vel[bed.src]
+    np.testing.assert_allclose(vm @ n, -(vs @ n), atol=1e-14)
+    np.testing.assert_allclose(vm @ tang, vs @ tang, atol=1e-14)
+    assert np.all(P.kind[bed.idx] == MIRROR) and np.all(P.pid[bed.idx] == -1)
 
 
 def _ppe(pos, role, exact, src, partner=None):
@@ -121,8 +121,8 @@ def test_ppe_with_mirrors_is_the_symmetric_extension(theta):
     src = 3.0  # lap P / rho of the PPE row, uniform
     # with the ghosts
     P = _particles(pos, np.zeros_like(pos))
-    bed = MirrorBed(dict(poly=poly), _Case("mirror"))
-    bed.update(P)
+    bed = MirrorBed(_Case("mirror"), SimpleNamespace(poly=poly))
+    bed.update_ghosts(P)
     tt, ss = P.pos @ nrm, P.pos @ tang
     edge, exact = data(P.pos, tt, ss)
     role = np.where(edge, 1, UNKNOWN).astype(np.int8)
@@ -145,8 +145,8 @@ def test_ppe_with_mirrors_is_the_symmetric_extension(theta):
 
 
 def test_log_law_friction_velocity_solves_both_branches():
-    from sphflume.boundaries import log_law_u_star
-    from sphflume.case import KAPPA, LOG_B
+    from sphflume.boundaries.wall_function import log_law_u_star
+    from sphflume.constants import KAPPA, LOG_B
     nu = 1e-6
     us = np.array([0.005, 0.02, 0.05, 0.01, 0.002])
     y = np.array([0.0025, 0.0025, 0.01, 1e-4, 1e-3])
@@ -159,14 +159,14 @@ def test_log_law_friction_velocity_solves_both_branches():
 def test_wall_function_stress_acts_on_the_bed_length_against_the_flow(theta):
     """tau_w = rho u*^2 over the bed: the weights 2 n . grad(gamma) from the ghosts sum
     (times V) to the bed length; the force is tangential, against the flow."""
-    from sphflume.boundaries import log_law_u_star, wall_shear_acceleration
+    from sphflume.boundaries.wall_function import log_law_u_star, wall_shear_acceleration
     pos, poly, t = _fluid_over_line(theta, n=60, rows=8)
     tang = np.array([np.cos(theta), np.sin(theta)])
     n = pos.shape[0]
     U = 0.4
     P = _particles(pos, np.tile(U * tang, (n, 1)))
-    bed = MirrorBed(dict(poly=poly), _Case("mirror", "log-law"))
-    bed.update(P)
+    bed = MirrorBed(_Case("mirror", "log-law"), SimpleNamespace(poly=poly))
+    bed.update_ghosts(P)
     nb = find_neighbours(P.pos, H)
     vol = np.full(P.n, DX * DX)
     acc = wall_shear_acceleration(bed, P, nb, vol, 1e-6)
@@ -194,7 +194,7 @@ def test_a_particle_carried_through_the_mirror_bed_comes_back_as_its_image(theta
     i = np.flatnonzero(np.isclose(t, 0.5 * DX))[12]  # a first-row particle mid-lattice
     pos[i] -= 0.8 * DX * n  # from 0.5 dx above the line to 0.3 dx below
     P = _particles(pos, vel)
-    bed = MirrorBed(dict(poly=poly), _Case("mirror"))
+    bed = MirrorBed(_Case("mirror"), SimpleNamespace(poly=poly))
     assert bed.keep_out(P) == 1 and bed.reflections == 1
     np.testing.assert_allclose(P.pos[i] @ n, 0.3 * DX, atol=1e-14)
     np.testing.assert_allclose(P.pos[i] @ tang, pos[i] @ tang, atol=1e-14)

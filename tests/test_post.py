@@ -1,29 +1,32 @@
+"""hydraulics and post: the reference profiles, interpolation, profile errors and fits,
+the shear-stress budget."""
+
 import numpy as np
 import pytest
 
-from sphflume import analysis
+from sphflume import hydraulics
+from sphflume.post import budget, interpolation, profiles
 
-from conftest import lattice
 
 
 def test_eq20_profile():
     y = np.array([0.0, 0.05, 0.1, 0.2])
-    u = analysis.laminar_profile(y, 0.1, 0.2)
+    u = hydraulics.laminar_profile(y, 0.1, 0.2)
     assert np.allclose(u, [0.0, 0.15, 0.2, 0.2])
     # depth-averaged velocity of eq. (20) is 2/3 U_max
     yy = np.linspace(0, 0.1, 100001)
-    assert abs(np.trapezoid(analysis.laminar_profile(yy, 0.1, 0.2), yy) / 0.1 - 0.2 * 2 / 3) < 1e-9
+    assert abs(np.trapezoid(hydraulics.laminar_profile(yy, 0.1, 0.2), yy) / 0.1 - 0.2 * 2 / 3) < 1e-9
 
 
-def test_interpolation_of_a_linear_field_near_a_cut_off_kernel():
+def test_interpolation_of_a_linear_field_near_a_cut_off_kernel(lattice):
     dx = 0.01
     pos = lattice(20, dx, jitter=0.1, seed=4)
     f = 2 * pos[:, 0] + 3 * pos[:, 1]
     vol = np.full(len(pos), dx * dx)
     pts = np.array([[0.1, 0.005], [0.1, 0.1], [0.195, 0.1]])  # bottom edge, centre, right edge
     exact = 2 * pts[:, 0] + 3 * pts[:, 1]
-    mls = analysis.interpolate(pos, vol, f, pts, 1.2 * dx, "mls")[:, 0]
-    she = analysis.interpolate(pos, vol, f, pts, 1.2 * dx, "shepard")[:, 0]
+    mls = interpolation.interpolate(pos, vol, f, pts, 1.2 * dx, "mls")[:, 0]
+    she = interpolation.interpolate(pos, vol, f, pts, 1.2 * dx, "shepard")[:, 0]
     assert np.abs(mls - exact).max() < 1e-10
     # Shepard is zeroth order: exact to a few % inside, biased at a cut-off kernel
     assert abs(she[1] - exact[1]) < 0.05 * abs(exact[1])
@@ -31,7 +34,7 @@ def test_interpolation_of_a_linear_field_near_a_cut_off_kernel():
 
 
 def test_profile_errors():
-    l2, mx = analysis.profile_errors([1.1, 2.0], [1.0, 2.0])
+    l2, mx = profiles.profile_errors([1.1, 2.0], [1.0, 2.0])
     assert np.isclose(l2, 0.1 / np.sqrt(5)) and np.isclose(mx, 0.05)
 
 
@@ -39,7 +42,7 @@ def test_power_law_fit_recovers_the_index():
     """Eq. (21) sampled at the particle rows: the fit returns m and U_max exactly."""
     y = (np.arange(40) + 0.5) * 0.005
     for m in (2.9, 6.0, 11.0):
-        mf, uf = analysis.fit_power_law(y, analysis.power_law_profile(y, 0.2, 0.5, m), 0.2)
+        mf, uf = profiles.fit_power_law(y, hydraulics.power_law_profile(y, 0.2, 0.5, m), 0.2)
         assert mf == pytest.approx(m, rel=1e-5) and uf == pytest.approx(0.5, rel=1e-6)
 
 
@@ -47,12 +50,12 @@ def test_log_law_and_its_power_law_index():
     """u+ = y+ below y+ = 11.1, ln(y+)/0.41 + 5.2 above; at Re ~ 1e5 the log law fits
     eq. (21) with m = 8.4-8.8 (d = 0.1-0.4 m, the shipped turbulent cases), not 6."""
     us, nu = 0.02, 1e-6
-    u = analysis.log_law_profile(np.array([5.0, 1e3]) * nu / us, us, nu)  # y+ = 5, 1000
+    u = hydraulics.log_law_profile(np.array([5.0, 1e3]) * nu / us, us, nu)  # y+ = 5, 1000
     assert u[0] == pytest.approx(us * 5.0, rel=1e-12)
     assert u[1] == pytest.approx(us * (np.log(1e3) / 0.41 + 5.2), rel=1e-12)
     for d, ustar in ((0.1, 0.02474), (0.2, 0.01971), (0.4, 0.00984)):
         y = (np.arange(int(round(d / 0.005))) + 0.5) * 0.005
-        m, _ = analysis.fit_power_law(y, analysis.log_law_profile(y, ustar, nu), d)
+        m, _ = profiles.fit_power_law(y, hydraulics.log_law_profile(y, ustar, nu), d)
         assert 8.0 < m < 9.5
 
 
@@ -66,7 +69,7 @@ def test_shear_stress_budget_of_a_sampled_shear_flow():
     xi = rng.standard_normal(y.size)
     U = lambda y: 3.0 * (y / d - 0.5 * (y / d) ** 2)  # noqa: E731
     u, v = U(y) + a * xi, -b * xi
-    bud = analysis.shear_stress_budget(y, u, v, np.full(y.size, nut), d, dx, nu, gs)
+    bud = budget.shear_stress_budget(y, u, v, np.full(y.size, nut), d, dx, nu, gs)
     yc = bud["y"]
     np.testing.assert_allclose(yc, (np.arange(20) + 0.5) * dx)
     np.testing.assert_allclose(bud["reynolds"], a * b, rtol=0.05)
@@ -76,7 +79,7 @@ def test_shear_stress_budget_of_a_sampled_shear_flow():
     np.testing.assert_allclose(bud["sps"][inner], nut * dudy[inner], rtol=0.05)
     np.testing.assert_allclose(bud["uniform"], gs * (d - yc))
     np.testing.assert_allclose(bud["total"], bud["reynolds"] + bud["sps"] + bud["viscous"])
-    f = analysis.carried_fraction(bud, 1.2 * dx, d)
+    f = budget.carried_fraction(bud, 1.2 * dx, d)
     core = (yc > 2.4 * dx) & (yc < d - 2.4 * dx)
     exact = a * b + (nu + nut) * dudy
     assert f == pytest.approx(exact[core].sum() / (gs * (d - yc))[core].sum(), rel=0.03)

@@ -1,20 +1,23 @@
 """The PPE against a manufactured solution, and the solver's failure report."""
 
+from pathlib import Path
+
 import numpy as np
 import pytest
 
 from sphflume import case as C
 from sphflume.particles import FLUID
-from sphflume.pressure import DIRICHLET, UNKNOWN, PPEError, PressureSolver, assemble
-from sphflume.solver import Simulation
+from sphflume.ppe import DIRICHLET, UNKNOWN, assemble
+from sphflume.ppe_solver import PPEError, PressureSolver
+from sphflume.simulation import Simulation
 
-from conftest import Cloud
-from test_case import ROOT
+ROOT = Path(__file__).resolve().parents[1]
 
 
-def _solve(n):
+
+def _solve(make_cloud, n):
     dx = 1.0 / n
-    c = Cloud(n=n + 6, dx=dx)
+    c = make_cloud(n=n + 6, dx=dx)
     x, y = c.pos[:, 0] - 3 * dx, c.pos[:, 1] - 3 * dx  # unit square inside a 3-row band
     exact = np.sin(np.pi * x) * np.sin(np.pi * y)
     inside = (x > 0) & (x < 1) & (y > 0) & (y < 1)
@@ -25,8 +28,8 @@ def _solve(n):
     return np.sqrt(np.mean((p - exact)[inside] ** 2)) / np.sqrt(np.mean(exact[inside] ** 2))
 
 
-def test_ppe_manufactured_solution_converges():
-    e1, e2 = _solve(20), _solve(40)
+def test_ppe_manufactured_solution_converges(make_cloud):
+    e1, e2 = _solve(make_cloud, 20), _solve(make_cloud, 40)
     order = np.log2(e1 / e2)
     print(f"PPE manufactured solution: L2 {e1:.3e} (dx=1/20), {e2:.3e} (dx=1/40), order {order:.2f}")
     # eq. (18) at fixed h/dx = 1.2 carries a resolution-independent quadrature bias of
@@ -37,8 +40,8 @@ def test_ppe_manufactured_solution_converges():
 
 
 @pytest.mark.parametrize("amg", ["smoothed-aggregation", "ruge-stuben"])
-def test_direct_and_amg_agree(amg):
-    c = Cloud(n=20)
+def test_direct_and_amg_agree(amg, make_cloud):
+    c = make_cloud(n=20)
     n = len(c.pos)
     role = np.where(c.inner, UNKNOWN, DIRICHLET).astype(np.int8)
     rhs = np.random.default_rng(0).normal(size=n)
@@ -49,8 +52,8 @@ def test_direct_and_amg_agree(amg):
     assert np.abs(p1 - p2).max() < 1e-7 * np.abs(p2).max()
 
 
-def test_non_convergence_raises_a_named_error():
-    c = Cloud(n=30)
+def test_non_convergence_raises_a_named_error(make_cloud):
+    c = make_cloud(n=30)
     n = len(c.pos)
     role = np.where(c.inner, UNKNOWN, DIRICHLET).astype(np.int8)
     A, b = assemble(c.nb, c.m, np.full(n, c.rho0), c.h, role, np.zeros(n), np.ones(n))
@@ -58,14 +61,11 @@ def test_non_convergence_raises_a_named_error():
         PressureSolver("amg-cg", tol=1e-12, maxiter=1).solve(A, b, step=17)
 
 
-@pytest.mark.parametrize("refresh_every", [1, 0])
-def test_kept_prolongators_with_refreshed_coarse_operators(refresh_every):
-    """Between full AMG set-ups the hierarchy is kept; with pressure.refresh_every = 1
-    its coarse operators are recomputed from the current matrix (R A P), with 0 (the
-    default) they stay those of the set-up and only the smoother sees the new matrix.
-    Either way the solution is the new system's, in as few iterations as a fresh set-up
-    needs (+2)."""
-    c = Cloud(n=40)
+def test_kept_hierarchy_solves_the_next_system(make_cloud):
+    """Between full AMG set-ups the hierarchy is kept: its coarse operators stay those of
+    the set-up (R A1 P) and only the smoother sees the new matrix. The solution is the
+    new system's, in as few iterations as a fresh set-up needs (+2)."""
+    c = make_cloud(n=40)
     n = len(c.pos)
     rng = np.random.default_rng(1)
     role1 = np.where(c.inner, UNKNOWN, DIRICHLET).astype(np.int8)
@@ -75,18 +75,16 @@ def test_kept_prolongators_with_refreshed_coarse_operators(refresh_every):
     rho2 = c.rho0 * (1.0 + 0.05 * rng.uniform(-1, 1, n))
     A1, b1 = assemble(c.nb, c.m, np.full(n, c.rho0), c.h, role1, np.zeros(n), rng.normal(size=n))
     A2, b2 = assemble(c.nb, c.m, rho2, c.h, role2, np.zeros(n), rng.normal(size=n))
-    s = PressureSolver("amg-cg", tol=1e-10, rebuild_every=20, refresh_every=refresh_every)
+    s = PressureSolver("amg-cg", tol=1e-10, rebuild_every=20)
     s.solve(A1, b1)
     p = s.solve(A2, b2)
     assert s.rebuilds == 1 and len(s._A) >= 2 and s._A[0] is A2
     A1c = s._A[1]
-    A_coarse = A2 if refresh_every else A1
-    assert abs(A1c - s._R[0] @ (A_coarse @ s._P[0])).max() < 1e-12 * abs(A1c).max()
+    assert abs(A1c - s._R[0] @ (A1 @ s._P[0])).max() < 1e-12 * abs(A1c).max()
     p_direct = PressureSolver("direct").solve(A2, b2)
     assert np.abs(p - p_direct).max() < 1e-7 * np.abs(p_direct).max()
     fresh = PressureSolver("amg-cg", tol=1e-10)
     fresh.solve(A2, b2)
-    print(f"iterations: refreshed {s.last_iterations}, fresh set-up {fresh.last_iterations}")
     assert s.last_iterations <= fresh.last_iterations + 2
 
 

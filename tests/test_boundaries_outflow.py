@@ -1,0 +1,87 @@
+"""boundaries.outflow: the open outflow, its discharge and the radiation condition for
+long waves (Sommerfeld)."""
+
+import math
+
+import numpy as np
+import pytest
+
+from sphflume.particles import FLUID, OUTFLOW
+from sphflume.simulation import Simulation
+
+
+
+def _raise_outlet(sim, dz):
+    """Lift the fluid just upstream of x_out by dz (a long wave's crest arriving)."""
+    P, out = sim.parts, sim.outflow
+    near = (P.kind == FLUID) & (P.pos[:, 0] > out.x_out - out.window)
+    P.pos[near, 1] += dz
+
+
+def _prescribed_discharge(sim, c):
+    """sum over the rows the outflow extrapolates of its row velocity, times dx."""
+    P, dx = sim.parts, c.numerics.dx
+    out = P.kind == OUTFLOW
+    up = (P.kind == FLUID) & (P.pos[:, 0] > sim.outflow.x_out - 2 * c.h)
+    rows_up = np.unique(np.floor(P.pos[up, 1] / dx).astype(int))
+    rows = np.floor(P.pos[out, 1] / dx).astype(int)
+    return sum(P.vel[out, 0][rows == r].mean() for r in rows_up if (rows == r).any()) * dx
+
+
+@pytest.mark.parametrize("dz", [0.0, 0.004, -0.003])
+def test_radiating_outflow_passes_the_wave_flux(dz, channel_case):
+    c = channel_case(outflow={"velocity": "radiating"})
+    sim = Simulation(c)
+    _raise_outlet(sim, dz)
+    yb = 0.0
+    eta = sim.outflow.outlet_depth(sim.parts, yb)
+    assert abs(eta - (c.flow.depth + dz)) < 1e-9
+    q_in = sim.inflow.discharge(0.0)
+    sim.outflow.update(sim.parts, q_in)
+    P = sim.parts
+    # the outflow columns carry q_in + sqrt(g d) (eta - d), row by row
+    out = P.kind == OUTFLOW
+    assert out.any()
+    expect = q_in + math.sqrt(c.fluid.gravity * c.flow.depth) * dz
+    assert abs(_prescribed_discharge(sim, c) - expect) < 1e-3 * q_in
+
+def test_extrapolated_outflow_keeps_the_inflow_discharge(channel_case):
+    c = channel_case(outflow={"velocity": "extrapolated"})
+    sim = Simulation(c)
+    _raise_outlet(sim, 0.004)
+    q_in = sim.inflow.discharge(0.0)
+    sim.outflow.update(sim.parts, q_in)
+    assert abs(_prescribed_discharge(sim, c) - q_in) < 1e-3 * q_in
+
+
+@pytest.mark.parametrize("mode", ["extrapolated", "radiating"])
+def test_outflow_rows_never_run_backwards(mode, channel_case):
+    """A slow near-bed row upstream running backwards must not make its OUTFLOW particles
+    feed fluid back upstream (the open boundary would turn into an inflow); the rows
+    still carry the discharge."""
+    c = channel_case(outflow={"velocity": mode})
+    sim = Simulation(c)
+    P, out, dx = sim.parts, sim.outflow, c.numerics.dx
+    up = (P.kind == FLUID) & (P.pos[:, 0] > out.x_out - 2 * c.h)
+    low = up & (P.pos[:, 1] < 2 * dx)  # the two bed rows
+    P.vel[low, 0] = -0.05
+    q_in = sim.inflow.discharge(0.0)
+    out.update(P, q_in)
+    o = P.kind == OUTFLOW
+    rows = np.floor(P.pos[o, 1] / dx).astype(int)
+    assert (P.vel[o, 0][rows < 2] == 0.0).all()
+    assert (P.vel[o, 0] >= 0.0).all()
+    assert abs(_prescribed_discharge(sim, c) - q_in) < 1e-3 * q_in
+
+
+def test_radiating_depth_is_low_passed_over_the_transit_time(channel_case):
+    c = channel_case(outflow={"velocity": "radiating"})
+    sim = Simulation(c)
+    out = sim.outflow
+    q_in = sim.inflow.discharge(0.0)
+    out.update(sim.parts, q_in, 1e-3)  # the first call takes the depth as it is
+    assert abs(out.eta - c.flow.depth) < 1e-9
+    assert abs(out.tau - out.window / math.sqrt(abs(c.gvec[1]) * c.flow.depth)) < 1e-12
+    _raise_outlet(sim, 0.004)
+    out.update(sim.parts, q_in, 1e-3)
+    assert abs((out.eta - c.flow.depth) - 0.004 * 1e-3 / out.tau) < 1e-9
