@@ -39,7 +39,7 @@ def _extend(d, t_end):
     return None
 
 
-def main(argv=None):
+def _parser():
     ap = _Parser(prog="sphflume", description="ISPH numerical flume (Tan et al. 2015)")
     sub = ap.add_subparsers(dest="cmd", required=True)
     r = sub.add_parser("run", help="run a case file")
@@ -76,8 +76,11 @@ def main(argv=None):
     bu.add_argument("--reach", type=float, default=0.5, metavar="METRES",
                     help="length upstream of the section the particles are taken from "
                     "(default 0.5)")
-    args = ap.parse_args(argv)
+    return ap
 
+
+def main(argv=None):
+    args = _parser().parse_args(argv)
     if args.cmd == "fields":
         print(field_table())
         return 0
@@ -86,28 +89,9 @@ def main(argv=None):
     if args.cmd == "budget":
         return _budget(args.dir, args.t0, args.reach)
     if args.cmd == "resume":
-        from pathlib import Path
-        d = Path(args.dir)
-        if not (d / "checkpoint.npz").is_file() or not (d / "case.toml").is_file():
-            print(f"sphflume: bad input: resume = {args.dir!r}: not a run folder with a "
-                  "checkpoint (needs case.toml and checkpoint.npz)", file=sys.stderr)
-            return 2
-        if args.t_end is not None:
-            err = _extend(d, args.t_end)
-            if err:
-                print(f"sphflume: bad input: {err}", file=sys.stderr)
-                return 2
-        else:
-            try:
-                import json
-                if json.loads((d / "summary.json").read_text()).get("status") == "finished":
-                    print(f"sphflume: {d}/ holds a finished run; nothing to resume (pass "
-                          "--t-end to run it on)")
-                    return 0
-            except (OSError, ValueError):
-                pass  # no or unreadable summary: the checkpoint decides
-        args.case, args.set, args.out, args.force = str(d / "case.toml"), [], str(d), False
-        args.restart_from = None
+        done = _prepare_resume(args)
+        if done is not None:
+            return done
     try:
         case = load(args.case, args.set)
     except CaseError as e:
@@ -119,6 +103,39 @@ def main(argv=None):
         import tomli_w
         print(tomli_w.dumps(case.to_dict()))
         return 0
+    return _run(case, args)
+
+
+def _prepare_resume(args):
+    """Turn `resume DIR` into a run of DIR/case.toml into DIR; returns an exit code when
+    there is nothing to run (bad folder, bad --t-end, a finished run), else None."""
+    from pathlib import Path
+    d = Path(args.dir)
+    if not (d / "checkpoint.npz").is_file() or not (d / "case.toml").is_file():
+        print(f"sphflume: bad input: resume = {args.dir!r}: not a run folder with a "
+              "checkpoint (needs case.toml and checkpoint.npz)", file=sys.stderr)
+        return 2
+    if args.t_end is not None:
+        err = _extend(d, args.t_end)
+        if err:
+            print(f"sphflume: bad input: {err}", file=sys.stderr)
+            return 2
+    else:
+        try:
+            import json
+            if json.loads((d / "summary.json").read_text()).get("status") == "finished":
+                print(f"sphflume: {d}/ holds a finished run; nothing to resume (pass "
+                      "--t-end to run it on)")
+                return 0
+        except (OSError, ValueError):
+            pass  # no or unreadable summary: the checkpoint decides
+    args.case, args.set, args.out, args.force = str(d / "case.toml"), [], str(d), False
+    args.restart_from = None
+    return None
+
+
+def _run(case, args):
+    """`run` and `resume`: the run, its end message and its exit code."""
     from .runner import OutputExists, RestartError, run
     if args.restart_from is not None:
         from pathlib import Path
@@ -132,11 +149,23 @@ def main(argv=None):
     except (OutputExists, RestartError) as e:
         print(f"sphflume: bad input: {e}", file=sys.stderr)
         return 2
-    out = summary["output_dir"]
+    _report(summary)
     status = summary["status"]
-    print(f"sphflume: {status} after {summary['steps']} steps, t = {summary['t_end_s']:.3f} s, "
-          f"wall {summary['wall_time_s']:.1f} s; results in {out}/ (summary.json, profile.csv, "
-          "profile.png, particles.png, particles.pvd)")
+    if status == "failed":
+        print(f"sphflume: failed: {summary.get('reason')}", file=sys.stderr)
+        return 3
+    return 130 if status == "interrupted" else 0
+
+
+def _report(summary):
+    """The end message: where the results are, and the profile's error."""
+    from pathlib import Path
+    out = summary["output_dir"]
+    names = ("summary.json", "profile.csv", "profile.png", "particles.png", "particles.pvd")
+    written = ", ".join(n for n in names if (Path(out) / n).is_file())
+    print(f"sphflume: {summary['status']} after {summary['steps']} steps, "
+          f"t = {summary['t_end_s']:.3f} s, wall {summary['wall_time_s']:.1f} s; results in "
+          f"{out}/ ({written})")
     if "profile_l2_error" in summary:
         at = f"sphflume: profile at x = {summary['profile_section_x_m']:.3f} m: relative L2 error"
         if "fitted_m" in summary:  # turbulent: the power law eq. (21) with m = 6, the log law
@@ -145,12 +174,6 @@ def main(argv=None):
                   f"fitted m = {summary['fitted_m']:.1f}")
         else:
             print(f"{at} {summary['profile_l2_error']:.4f} against eq. (20)")
-    if status == "failed":
-        print(f"sphflume: failed: {summary.get('reason')}", file=sys.stderr)
-        return 3
-    if status == "interrupted":
-        return 130
-    return 0
 
 
 def _run_folder(cmd, run_dir):

@@ -86,36 +86,28 @@ def _lattice(x0, x1, y0, y1, dx):
     return np.column_stack([X.ravel(), Y.ravel()])
 
 
-def build(case):
-    """The initial Particles of a case, and its Geometry."""
-    dx, h = case.numerics.dx, case.h
-    L, H, d = case.flume.length, case.flume.height, case.flow.depth
-    tank = case.flume.type == "tank"
-    poly = bed_polyline(case)
-    n_rows = int(round(d / dx))
-    depth = n_rows * dx  # the lattice depth
-    buffer = case.outflow.buffer
-    if tank:
-        x_lo, x_hi = -3 * dx, L + 3 * dx
+def _domain(case, poly):
+    """(x_lo, x_hi, solid boundary polyline) of the computational box: a tank's walls
+    close the bed at x = 0 and L; a channel's box holds the inflow columns upstream and
+    the outflow buffer downstream."""
+    dx, h, L, H = case.numerics.dx, case.h, case.flume.length, case.flume.height
+    if case.flume.type == "tank":
         yb0, yb1 = bed_height(poly, 0.0), bed_height(poly, L)
         inner = poly[(poly[:, 0] > 0) & (poly[:, 0] < L)]
-        boundary = np.vstack([[0.0, yb0 + H], [0.0, yb0], inner, [L, yb1], [L, yb1 + H]])
-    else:
-        x_lo = -2.8 * dx - 2 * h - dx
-        x_hi = L + buffer + 2 * h + dx
-        boundary = poly
-    ymin = min(poly[:, 1].min(), bed_height(poly, x_lo), bed_height(poly, x_hi)) - 3 * dx
-    cand = _lattice(x_lo, x_hi, ymin, bed_height(poly, 0.0) + H, dx)
-    yb = bed_height(poly, cand[:, 0])
-    solid = cand[:, 1] < yb
-    if tank:
-        solid |= (cand[:, 0] < 0) | (cand[:, 0] > L)
-    dist = distance_to_polyline(cand, boundary)
+        wall = np.vstack([[0.0, yb0 + H], [0.0, yb0], inner, [L, yb1], [L, yb1 + H]])
+        return -3 * dx, L + 3 * dx, wall
+    return -2.8 * dx - 2 * h - dx, L + case.outflow.buffer + 2 * h + dx, poly
+
+
+def _walls(case, cand, solid, dist):
+    """WALL (layer 0) and DUMMY (layers 1, 2) particles within 3 dx of the solid
+    boundary, each dummy partnered with its nearest wall particle. A mirror bed has no
+    particles of its own (ghosts of the fluid stand there); a tank keeps its side walls,
+    corners included."""
+    dx, L = case.numerics.dx, case.flume.length
     bnd = solid & (dist < 3 * dx)
-    if case.bed.treatment != "dummy":
-        # a mirror bed has no particles of its own: ghosts of the fluid stand there
-        # (a tank keeps its side walls, corners included)
-        bnd &= ((cand[:, 0] < 0) | (cand[:, 0] > L)) if tank else False
+    if case.bed.treatment == "mirror":
+        bnd &= ((cand[:, 0] < 0) | (cand[:, 0] > L)) if case.flume.type == "tank" else False
     bpos = cand[bnd]
     layer = np.minimum(np.floor(dist[bnd] / dx), 2).astype(int)
     bkind = np.where(layer == 0, WALL, DUMMY).astype(np.int8)
@@ -124,50 +116,36 @@ def build(case):
     if walls.size:
         _, near = cKDTree(bpos[walls]).query(bpos)
         bpartner = np.where(bkind == DUMMY, walls[near], -1)
+    return bpos, bkind, bpartner
 
-    # fluid: lattice points at least 0.45 dx inside the fluid region, below the surface
-    fl = cand[~solid & (dist > 0.45 * dx) & (cand[:, 1] < depth + 1e-9 + bed_height(poly, 0.0))]
-    if not tank:
-        fl = fl[(fl[:, 0] > 0) & (fl[:, 0] < L + buffer)]
-    if case.flow.jitter > 0:
-        rng = np.random.default_rng(12345)
-        fl = fl + rng.uniform(-1, 1, fl.shape) * case.flow.jitter * dx
 
-    pos = [bpos]
-    kind = [bkind]
-    partner = [bpartner]
-    nb = bpos.shape[0]
-    piston = None
-    if not tank:
-        # piston: wall column at x = -dx/2 (melts past x_in + offset dx) and two dummy columns
-        y0 = bed_height(poly, 0.0)
-        # (or, treatment 'buffer', three columns of inlet particles as deep as the water)
-        buffer = case.inflow.treatment == "buffer"
-        rows = y0 + (np.arange(n_rows + (0 if buffer else case.inflow.extra_rows)) + 0.5) * dx
-        cols = [-0.5 * dx, -1.5 * dx, -2.5 * dx]
-        ppos = np.array([[x, y] for x in cols for y in rows])
-        front = nb + np.arange(rows.size)
-        if buffer:
-            pkind = np.full(ppos.shape[0], INLET, np.int8)
-            ppartner = np.full(ppos.shape[0], -1)
-        else:
-            pkind = np.array([INFLOW_WALL if i == 0 else INFLOW_DUMMY for i in range(3)
-                              for _ in rows], np.int8)
-            ppartner = np.concatenate([np.full(rows.size, -1), front, front])
-        pos.append(ppos)
-        kind.append(pkind)
-        partner.append(ppartner)
-        piston = PistonLayout(start=nb, stop=nb + ppos.shape[0], front=front,
-                              fluid_rows=np.arange(n_rows))
-        nb += ppos.shape[0]
-    pos = np.vstack(pos)
-    kind = np.concatenate(kind)
-    partner = np.concatenate(partner)
-    n = pos.shape[0]
-    parts = Particles(pos=pos, vel=np.zeros((n, 2)), p=np.zeros(n),
-                      rho=np.full(n, case.fluid.rho0), kind=kind, pid=np.arange(n),
-                      partner=partner.astype(np.int64), n_boundary=nb, next_id=n,
-                      park=(x_lo, ymin - 3 * h, 3 * h, max(int((x_hi - x_lo) / (3 * h)), 1)))
+def _inflow_columns(case, poly, n_rows, first):
+    """The piston: a wall column at x = -dx/2 (it melts past x_in + offset dx) and two
+    dummy columns, extra_rows above the water; or, treatment 'buffer', three columns of
+    inlet particles as deep as the water. Returns (positions, kinds, partners, layout)."""
+    dx = case.numerics.dx
+    buffer = case.inflow.treatment == "buffer"
+    rows = bed_height(poly, 0.0) + (np.arange(n_rows + (0 if buffer else case.inflow.extra_rows))
+                                    + 0.5) * dx
+    cols = [-0.5 * dx, -1.5 * dx, -2.5 * dx]
+    ppos = np.array([[x, y] for x in cols for y in rows])
+    front = first + np.arange(rows.size)
+    if buffer:
+        pkind = np.full(ppos.shape[0], INLET, np.int8)
+        ppartner = np.full(ppos.shape[0], -1)
+    else:
+        pkind = np.array([INFLOW_WALL if i == 0 else INFLOW_DUMMY for i in range(3)
+                          for _ in rows], np.int8)
+        ppartner = np.concatenate([np.full(rows.size, -1), front, front])
+    layout = PistonLayout(start=first, stop=first + ppos.shape[0], front=front,
+                          fluid_rows=np.arange(n_rows))
+    return ppos, pkind, ppartner, layout
+
+
+def _fill(case, parts, fl, poly, depth, piston):
+    """The fluid (OUTFLOW past x_out) at rest, as a plug at U_feed or in the developed
+    profile, and the hydrostatic pressure below the surface (the first PPE's warm start)."""
+    tank, L = case.flume.type == "tank", case.flume.length
     u0 = case.flow.feed_velocity if (not tank and case.flow.start != "rest") else 0.0
     fk = np.where(fl[:, 0] > L, OUTFLOW, FLUID) if not tank else np.full(fl.shape[0], FLUID)
     for k in (FLUID, OUTFLOW):
@@ -180,11 +158,46 @@ def build(case):
             parts.append(sel, v, k, rho0=case.fluid.rho0)
     if piston is not None:
         parts.vel[piston.start:piston.stop, 0] = u0
-    # hydrostatic initial pressure (warm start of the first PPE)
     g = np.hypot(*case.gvec)
     surf = bed_height(poly, 0.0) + depth
     wet = np.isin(parts.kind, (FLUID, OUTFLOW, WALL, INLET))
     parts.p[:] = np.where(wet, np.maximum(case.fluid.rho0 * g * (surf - parts.pos[:, 1]), 0.0), 0.0)
+    return surf
+
+
+def build(case):
+    """The initial Particles of a case, and its Geometry."""
+    dx, h, L = case.numerics.dx, case.h, case.flume.length
+    tank = case.flume.type == "tank"
+    poly = bed_polyline(case)
+    n_rows = int(round(case.flow.depth / dx))
+    depth = n_rows * dx  # the lattice depth
+    x_lo, x_hi, boundary = _domain(case, poly)
+    ymin = min(poly[:, 1].min(), bed_height(poly, x_lo), bed_height(poly, x_hi)) - 3 * dx
+    cand = _lattice(x_lo, x_hi, ymin, bed_height(poly, 0.0) + case.flume.height, dx)
+    solid = cand[:, 1] < bed_height(poly, cand[:, 0])
+    if tank:
+        solid |= (cand[:, 0] < 0) | (cand[:, 0] > L)
+    dist = distance_to_polyline(cand, boundary)
+    pos, kind, partner = _walls(case, cand, solid, dist)
+    # fluid: lattice points at least 0.45 dx inside the fluid region, below the surface
+    fl = cand[~solid & (dist > 0.45 * dx) & (cand[:, 1] < depth + 1e-9 + bed_height(poly, 0.0))]
+    if not tank:
+        fl = fl[(fl[:, 0] > 0) & (fl[:, 0] < L + case.outflow.buffer)]
+    if case.flow.jitter > 0:
+        rng = np.random.default_rng(12345)
+        fl = fl + rng.uniform(-1, 1, fl.shape) * case.flow.jitter * dx
+    piston = None
+    if not tank:
+        ppos, pkind, ppartner, piston = _inflow_columns(case, poly, n_rows, pos.shape[0])
+        pos, kind = np.vstack([pos, ppos]), np.concatenate([kind, pkind])
+        partner = np.concatenate([partner, ppartner])
+    n = pos.shape[0]
+    parts = Particles(pos=pos, vel=np.zeros((n, 2)), p=np.zeros(n),
+                      rho=np.full(n, case.fluid.rho0), kind=kind, pid=np.arange(n),
+                      partner=partner.astype(np.int64), n_boundary=n, next_id=n,
+                      park=(x_lo, ymin - 3 * h, 3 * h, max(int((x_hi - x_lo) / (3 * h)), 1)))
+    surf = _fill(case, parts, fl, poly, depth, piston)
     geo = Geometry(depth=depth, n_rows=n_rows, poly=poly, x_out=None if tank else float(L),
                    piston=piston, x_min=x_lo, x_max=x_hi, y_min=ymin, surface=surf)
     return parts, geo

@@ -125,51 +125,57 @@ def from_dict(data):
     return resolve(Case(**parts))
 
 
-def resolve(c):
-    """Fill derived defaults and check cross-field rules."""
+def _feed_and_length(c):
+    """U_feed (eq. 20's mean, or the log law's depth mean) and the flume length (the
+    development length plus the measured section) where not given."""
+    fl, flow, num = c.flume, c.flow, c.numerics
+    u, length = flow.feed_velocity, fl.length
+    if fl.type == "tank":
+        if length is None:
+            raise CaseError("flume.length", None, "must be given for a tank")
+        return (0.0 if u is None else u), length
+    if fl.slope <= 0 and u is None:
+        raise CaseError("flow.feed_velocity", None, "must be given when flume.slope <= 0 "
+                        "(eq. 20 needs a positive slope)")
+    if u is None:
+        u = log_law_mean(flow.depth, c.u_star, c.fluid.nu) if c.turbulent else 2.0 / 3.0 * c.u_max
+    if length is None:
+        length = c.development_length(max(u, 1e-12)) + fl.measured_length
+        length = math.ceil(length / num.dx) * num.dx
+    if length < 8 * c.h:
+        raise CaseError("flume.length", length, f"must be at least 8 h = {8 * c.h:g} m")
+    return u, length
+
+
+def _not_after_end(c, key, value):
+    if value is not None and value > c.run.t_end:
+        raise CaseError(key, value, f"must not exceed run.t_end = {c.run.t_end:g} s")
+
+
+def _output_times(c, length):
+    """(section, averaging window) of the output, checked against the flume and the run."""
+    section = c.output.section
+    if section is None:
+        section = (length - c.flume.measured_length / 2) if c.flume.type == "channel" else length / 2
+    if not 0 < section < length:
+        raise CaseError("output.section", section, f"must lie inside the flume, 0 < x < {length:g} m")
+    window = c.output.average_window
+    if window is None:
+        window = min(0.2 * c.run.t_end, 5.0)
+    _not_after_end(c, "output.average_window", window)
+    _not_after_end(c, "output.interval", c.output.interval)
+    _not_after_end(c, "output.checkpoint_interval", c.output.checkpoint_interval)
+    return section, window
+
+
+def _combinations(c):
+    """Rules between sections: resolution, inflow, bed, time step, bed polyline."""
     fl, flow, num = c.flume, c.flow, c.numerics
     if flow.depth >= fl.height:
         raise CaseError("flow.depth", flow.depth, f"must be below flume.height = {fl.height:g} m")
     if flow.depth / num.dx < 8 - 1e-9:
         raise CaseError("numerics.dx", num.dx, f"must give at least 8 particles across "
                         f"flow.depth = {flow.depth:g} m (dx <= {flow.depth / 8:g})")
-    u = flow.feed_velocity
-    length = fl.length
-    if fl.type == "channel":
-        if fl.slope <= 0 and u is None:
-            raise CaseError("flow.feed_velocity", None, "must be given when flume.slope <= 0 "
-                            "(eq. 20 needs a positive slope)")
-        if u is None:
-            u = log_law_mean(flow.depth, c.u_star, c.fluid.nu) if c.turbulent else 2.0 / 3.0 * c.u_max
-        if length is None:
-            length = c.development_length(max(u, 1e-12)) + fl.measured_length
-            length = math.ceil(length / num.dx) * num.dx
-        if length < 8 * c.h:
-            raise CaseError("flume.length", length, f"must be at least 8 h = {8 * c.h:g} m")
-    else:
-        u = 0.0 if u is None else u
-        if length is None:
-            raise CaseError("flume.length", None, "must be given for a tank")
-    section = c.output.section
-    if section is None:
-        section = (length - fl.measured_length / 2) if fl.type == "channel" else length / 2
-    if not 0 < section < length:
-        raise CaseError("output.section", section, f"must lie inside the flume, 0 < x < {length:g} m")
-    window = c.output.average_window
-    if window is None:
-        window = min(0.2 * c.run.t_end, 5.0)
-    if window > c.run.t_end:
-        raise CaseError("output.average_window", window,
-                        f"must not exceed run.t_end = {c.run.t_end:g} s")
-    if c.output.interval > c.run.t_end:
-        raise CaseError("output.interval", c.output.interval,
-                        f"must not exceed run.t_end = {c.run.t_end:g} s")
-    if c.output.checkpoint_interval is not None and c.output.checkpoint_interval > c.run.t_end:
-        raise CaseError("output.checkpoint_interval", c.output.checkpoint_interval,
-                        f"must not exceed run.t_end = {c.run.t_end:g} s")
-    buffer = c.outflow.buffer if c.outflow.buffer is not None else 3 * c.h
-    if buffer <= 2 * c.h:
-        raise CaseError("outflow.buffer", buffer, f"must be longer than 2 h = {2 * c.h:g} m")
     if flow.inflow_profile == "developed" and c.inflow.treatment != "buffer":
         raise CaseError("flow.inflow_profile", flow.inflow_profile,
                         "'developed' needs inflow.treatment = 'buffer' (a wall piston moves as "
@@ -178,25 +184,35 @@ def resolve(c):
         raise CaseError("bed.wall_function", c.bed.wall_function,
                         f"needs bed.treatment = 'mirror' (a free-slip mirror bed), not "
                         f"{c.bed.treatment!r}: the no-slip beds have their own friction")
-    fsd = c.pressure.fs_interior_divergence
-    if fsd is None:
-        fsd = 1.8 if c.bed.treatment != "dummy" else 3.0
-    comps = num.surface_filter_components
-    if comps == "auto":
-        comps = "both" if c.turbulent else "vertical"
     if isinstance(num.dt, float) and num.dt < num.dt_min:
         raise CaseError("numerics.dt", num.dt, f"must be >= numerics.dt_min = {num.dt_min:g} s")
     if fl.bed:
         xs = [p[0] for p in fl.bed]
         if any(b <= a for a, b in zip(xs, xs[1:])):
             raise CaseError("flume.bed", fl.bed, "x must increase along the polyline")
+
+
+def resolve(c):
+    """Fill derived defaults and check cross-field rules."""
+    _combinations(c)
+    u, length = _feed_and_length(c)
+    section, window = _output_times(c, length)
+    buffer = c.outflow.buffer if c.outflow.buffer is not None else 3 * c.h
+    if buffer <= 2 * c.h:
+        raise CaseError("outflow.buffer", buffer, f"must be longer than 2 h = {2 * c.h:g} m")
+    fsd = c.pressure.fs_interior_divergence
+    if fsd is None:
+        fsd = 1.8 if c.bed.treatment == "mirror" else 3.0
+    comps = c.numerics.surface_filter_components
+    if comps == "auto":
+        comps = "both" if c.turbulent else "vertical"
     return dataclasses.replace(
         c,
-        flume=dataclasses.replace(fl, length=float(length)),
-        flow=dataclasses.replace(flow, feed_velocity=float(u)),
+        flume=dataclasses.replace(c.flume, length=float(length)),
+        flow=dataclasses.replace(c.flow, feed_velocity=float(u)),
         output=dataclasses.replace(c.output, section=float(section), average_window=float(window)),
         outflow=dataclasses.replace(c.outflow, buffer=float(buffer)),
-        numerics=dataclasses.replace(num, surface_filter_components=comps),
+        numerics=dataclasses.replace(c.numerics, surface_filter_components=comps),
         pressure=dataclasses.replace(c.pressure, fs_interior_divergence=float(fsd)),
     )
 

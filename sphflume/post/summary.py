@@ -1,0 +1,99 @@
+"""The end of a run: summary.json's numbers, the profile files and the figures."""
+
+import numpy as np
+
+from ..constants import KAPPA, LOG_B
+from ..hydraulics import hydrostatic, log_law_profile, power_law_profile
+from ..io import figures, output
+from ..particles import FLUID
+from .profiles import fit_power_law, profile_errors
+from .run_folder import stress_budget
+from .sampler import reference_profile
+
+
+def summarise(case, sim, sampler, out, wall, particle_steps):
+    """summary.json's numbers of a run, and its profile files and figures."""
+    P = sim.parts
+    s = dict(
+        particles_total=int(P.physical().sum()), particles_fluid=int(np.count_nonzero(P.kind == FLUID)),
+        particles_boundary=int(P.n_boundary), steps=int(sim.step_no), t_end_s=float(sim.t),
+        wall_time_s=round(wall, 3),
+        particle_steps_per_s=round(particle_steps / wall, 1) if wall > 0 else None,
+        ppe_iterations_mean=round(sim.ppe.total_iterations / max(sim.ppe.solves, 1), 2),
+        ppe_rebuilds=sim.ppe.rebuilds, dt_last_s=sim.dt,
+        **sim.accounting(),
+    )
+    s.update(sim.bed.summary())
+    if case.flume.type == "channel":
+        if case.turbulent:
+            s["u_star_m_per_s"] = case.u_star
+        else:
+            s["u_max_eq20_m_per_s"] = case.u_max
+        s["feed_velocity_m_per_s"] = case.flow.feed_velocity
+    mean = sampler.mean()
+    if mean is not None:
+        section = _channel_section if case.flume.type == "channel" else _tank_section
+        s.update(section(case, sim, sampler, out, *mean))
+    figures.plot_particles(out / "particles.png", P, f"{case.case.name}, t = {sim.t:.2f} s")
+    return s
+
+
+def _channel_section(case, sim, sampler, out, uv, pm):
+    """The section's profile against eq. (20) or, turbulent, eq. (21) and the log law;
+    profile.csv, profile.png and the shear-stress budget."""
+    s = {}
+    u = uv[:, 0]
+    y = sampler.y
+    depth = sim.geometry.depth
+    u_ref = reference_profile(case, y, depth, u)
+    s.update(profile_section_x_m=case.output.section, profile_samples=sampler.n,
+             near_bed_u_m_per_s=float(u[0]), near_bed_u_ref_m_per_s=float(u_ref[0]))
+    title = f"{case.case.name}: x = {case.output.section:.2f} m"
+    extra, plots = {}, {}
+    if case.u_max > 0:  # eq. (20) needs a positive slope
+        l2, linf = profile_errors(u, u_ref)
+        s.update(profile_l2_error=round(l2, 5), profile_max_error=round(linf, 5))
+        title += f", L2 = {l2:.3f}"
+    if case.turbulent and case.u_max > 0:
+        m, u_m = fit_power_law(y, u, depth)
+        u_log = log_law_profile(y, case.u_star, case.fluid.nu)
+        l2_log, _ = profile_errors(u, u_log)
+        s.update(fitted_m=round(m, 3), profile_l2_error_log_law=round(l2_log, 5))
+        u_fit = power_law_profile(y, depth, u_m, m)
+        extra = {"u_log_law": u_log, "u_power_fit": u_fit}
+        plots = {f"log law (kappa = {KAPPA}, B = {LOG_B})": u_log,
+                 f"eq. (21) fitted, m = {m:.2f}": u_fit}
+        title += f", m = {m:.2f}"
+    output.write_profile_csv(out / "profile.csv", y, u, u_ref, extra)
+    figures.plot_profile(out / "profile.png", y, u, u_ref, title, plots,
+                        "eq. (21), m = 6" if case.turbulent else "eq. (20)")
+    if case.flume.slope > 0:
+        try:  # the averaging window's snapshots, as `sphflume budget` reads them
+            meta = stress_budget(out, case=case, geometry=sim.geometry)[1]
+            s["shear_stress_carried"] = round(meta["carried_fraction"], 4)
+        except ValueError:  # no snapshot in the window: no budget
+            pass
+    return s
+
+
+def _tank_section(case, sim, sampler, out, uv, pm):
+    """A tank's pressure profile against hydrostatic, its bottom pressure and the
+    largest speed; profile.csv."""
+    P, s = sim.parts, {}
+    u, y = uv[:, 0], sampler.y
+    g = abs(case.gvec[1])
+    p_ref = hydrostatic(sampler.points[:, 1], sim.geometry.surface, case.fluid.rho0, g)
+    l2, linf = profile_errors(pm, p_ref)
+    depth = sim.geometry.depth
+    f = P.kind == FLUID
+    speed = np.hypot(*P.vel[f].T)
+    # bottom pressure: the lowest sample extrapolated hydrostatically to the bed line
+    p_bed = pm[0] + case.fluid.rho0 * g * y[0]
+    s.update(pressure_profile_l2_error=round(l2, 5), pressure_profile_max_error=round(linf, 5),
+             bottom_pressure_pa=round(float(p_bed), 2),
+             bottom_pressure_ratio=round(float(p_bed / (case.fluid.rho0 * g * depth)), 5),
+             speed_max_over_sqrt_gH=round(float(speed.max() / np.sqrt(g * depth)), 5),
+             speed_rms_over_sqrt_gH=round(float(np.sqrt((speed ** 2).mean()) / np.sqrt(g * depth)), 5))
+    output.write_profile_csv(out / "profile.csv", y, u, np.zeros_like(u),
+                             {"p": pm, "p_ref": p_ref})
+    return s
