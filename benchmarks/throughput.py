@@ -28,8 +28,8 @@ import numba  # noqa: E402
 from threadpoolctl import threadpool_limits  # noqa: E402
 
 from sphflume import case as C  # noqa: E402
-from sphflume import checkpoint  # noqa: E402
-from sphflume.solver import Simulation  # noqa: E402
+from sphflume.io import checkpoint  # noqa: E402
+from sphflume.simulation import Simulation  # noqa: E402
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
@@ -73,7 +73,7 @@ def bench(name, dx, steps, warmup, threads, profile, overrides, start=None):
             health[0] += time.perf_counter() - t
             return r
         return g
-    sim._health, sim._remove_escaped = timed(sim._health), timed(sim._remove_escaped)
+    sim.check_health, sim.remove_escaped = timed(sim.check_health), timed(sim.remove_escaped)
     prof = cProfile.Profile() if profile else None
     t0 = time.perf_counter()
     if prof:

@@ -1,0 +1,118 @@
+"""Every shipped case, run short and coarse (8 particles over the depth, a 1-m flume,
+0.3 s), asserting a number that its distinguishing option decides: with that option
+switched off the number falls on the other side of the bound (measured values in each
+check's docstring, on and off)."""
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from sphflume import case as C
+from sphflume.neighbourhood import neighbourhood
+from sphflume.particles import FLUID
+from sphflume.simulation import Simulation
+
+CASES = Path(__file__).resolve().parents[1] / "cases"
+T = 0.3
+
+
+def short_run(name, *over):
+    c = C.load(CASES / f"{name}.toml")
+    coarse = [f"numerics.dx={c.flow.depth / 8}", "output.vtu=false"]
+    if c.flume.type == "channel":
+        coarse += ["flume.length=1.0", "output.section=0.6"]
+    sim = Simulation(C.load(CASES / f"{name}.toml", coarse + list(over)))
+    while sim.t < T - 1e-9:
+        sim.step()
+    return sim
+
+
+def first_row_over_feed(sim):
+    """Mean u of the first fluid row over 0.3-0.9 m, over U_feed."""
+    P, c = sim.parts, sim.case
+    sel = ((P.kind == FLUID) & (P.pos[:, 0] > 0.3) & (P.pos[:, 0] < 0.9)
+           & (P.pos[:, 1] < c.numerics.dx))
+    return float(P.vel[sel, 0].mean() / c.flow.feed_velocity)
+
+
+def no_slip_bed(sim):
+    """The fixed no-slip bed slows the plug's first row (laminar-d010 0.735, laminar-d020
+    0.637 of U_feed; over a free-slip mirror bed 1.008, 1.010)."""
+    assert first_row_over_feed(sim) < 0.85
+
+
+def developed_inflow(sim):
+    """The developed inflow and start put eq. (20) at the bed: 0.18 of U_feed in the first
+    row (1.5 (2 eta - eta^2) at eta = 1/16), against 0.74 from the uniform plug."""
+    assert first_row_over_feed(sim) < 0.3
+
+
+def still_tank(sim):
+    """Still water with hydrostatic splitting stays at rest: max speed 0.0004 sqrt(gH)
+    (0.038 with the PPE solving the whole pressure)."""
+    f = sim.parts.kind == FLUID
+    speed = np.hypot(*sim.parts.vel[f].T).max()
+    assert speed < 0.005 * np.sqrt(9.81 * sim.case.flow.depth)
+
+
+def sps(sim):
+    """The SPS eddy viscosity (Cs dx)^2 |S| of the sheared log-law flow at its largest:
+    34, 52, 70 nu0 over the fixed wall at d = 0.1, 0.2, 0.4, 6.6-10 nu0 over the mirror
+    bed (0 without a turbulence model)."""
+    assert sim.turbulence.nu_t.max() > 3 * sim.case.fluid.nu
+
+
+def mixing_length(sim):
+    """The mixing length's nu_T = (kappa y)^2 |S| is the uniform flow's: 272 nu0 at its
+    largest (the particle-scale SPS: 6.6 nu0)."""
+    assert sim.turbulence.nu_t.max() > 100 * sim.case.fluid.nu
+
+
+def wall_function(sim):
+    """The log-law wall function exerts the smooth-wall stress on the mirror bed: the
+    shear force over 0.2-0.8 m is 0.95, 0.97, 0.98 rho u*^2 per metre of bed at d = 0.1,
+    0.2, 0.4 (0 on the free-slip mirror)."""
+    P = sim.parts
+    sim.bed.update_ghosts(P)
+    f = neighbourhood(P, sim.bed, sim.free_surface, sim.h, sim.m, sim.rho0)
+    acc = sim.bed.shear_acceleration(P, f.nb, f.vol, sim.case.fluid.nu)
+    assert acc is not None
+    sel = (P.kind == FLUID) & (P.pos[:, 0] > 0.2) & (P.pos[:, 0] < 0.8)
+    stress = (sim.m * np.abs(acc[sel, 0])).sum() / 0.6
+    assert stress == pytest.approx(sim.rho0 * sim.case.u_star ** 2, rel=0.15)
+
+
+CHECKS = {
+    "laminar-d010": [no_slip_bed], "laminar-d020": [no_slip_bed],
+    "laminar-d010-developed": [developed_inflow], "still-water": [still_tank],
+    "turbulent-d010": [sps], "turbulent-d020": [sps], "turbulent-d040": [sps],
+    "mirror-d010": [sps, wall_function], "mirror-d020": [sps, wall_function],
+    "mirror-d040": [sps, wall_function], "loglaw-d010": [mixing_length, wall_function],
+}
+
+
+def test_every_shipped_case_has_a_check():
+    assert sorted(CHECKS) == sorted(p.stem for p in CASES.glob("*.toml"))
+
+
+@pytest.mark.parametrize("name", sorted(CHECKS))
+def test_shipped_case_short(name):
+    sim = short_run(name)
+    acc = sim.accounting()
+    assert acc["particle_balance"] == 0 and acc["particles_lost"] == 0
+    for check in CHECKS[name]:
+        check(sim)
+
+
+@pytest.mark.parametrize("name, off, check", [
+    ("laminar-d010", "bed.treatment=mirror", no_slip_bed),
+    ("laminar-d010-developed", "flow.inflow_profile=uniform", developed_inflow),
+    ("still-water", "pressure.hydrostatic=false", still_tank),
+    ("mirror-d010", "bed.wall_function=none", wall_function),
+    ("loglaw-d010", "turbulence.model=sps", mixing_length),
+])
+def test_the_checks_fail_with_the_option_off(name, off, check):
+    over = [off, "flow.start=plug"] if "inflow_profile" in off else [off]
+    with pytest.raises(AssertionError):
+        check(short_run(name, *over))
