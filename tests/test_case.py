@@ -99,7 +99,7 @@ def test_a_window_before_the_inflow_reaches_the_section_warns():
 def test_full_kernel_exception_is_the_mirror_beds_only():
     """The density half of the 'divergence' surface test skips full kernels (div r >= 1.8)
     only with a mirror bed (near-bed voids there); elsewhere the plain rule, since at a
-    laminar free surface the exception roughened the surface (session 7, dt = 2e-4)."""
+    laminar free surface the exception roughened the surface (measured at dt = 2e-4)."""
     lam = C.load(ROOT / "cases" / "laminar-d010.toml")
     mir = C.load(ROOT / "cases" / "mirror-d010.toml")
     assert lam.pressure.fs_interior_divergence == 3.0

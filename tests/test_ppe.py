@@ -119,7 +119,7 @@ def _density_kick(dt, alpha_dt=2e-3):
 
 
 def test_density_relaxation_kick_does_not_grow_as_dt_falls():
-    """FLUME-NOTES: the density source removes alpha of an error delta a step with a kick
+    """The density source removes alpha of an error delta a step with a kick
     of about alpha delta dx / dt, 10x larger at the paper's dt = 2e-4 than at 2e-3. Below
     pressure.alpha_dt the fraction is alpha dt / alpha_dt, so the kick is the same at
     dt = 2e-4 and 1e-4; with the fraction held at alpha (alpha_dt = dt) it doubles."""

@@ -38,7 +38,7 @@ class OpenOutflow(Outflow):
     velocity 'frozen': the paper, velocity and pressure frozen at crossing.
     velocity 'extrapolated': every step, row-wise zero-gradient values from the
     fluid within 2h upstream of x_out; the velocity is scaled so that the outflow
-    discharge equals the inflow's (FLUME-NOTES: plain extrapolation fed the bed's
+    discharge equals the inflow's (a plain extrapolation fed the bed's
     deceleration back and the flume filled up); no row runs backwards (u >= 0) and the
     bed row's v is never negative.
     velocity 'radiating': the same, with the discharge q_in + sqrt(g d) (eta - d).
