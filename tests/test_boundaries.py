@@ -1,0 +1,45 @@
+"""boundaries: the registries that build a bed, an inflow and an outflow by name from
+the case, and the one interface each kind answers."""
+
+import dataclasses
+
+from sphflume import boundaries
+from sphflume.boundaries import Bed, Inflow, Outflow
+from sphflume.case.fields import Bed as BedFields
+from sphflume.case.fields import Inflow as InflowFields
+
+
+def _choices(section, name):
+    return set(next(f for f in dataclasses.fields(section) if f.name == name).metadata["choices"])
+
+
+def test_every_case_choice_has_a_class_and_every_class_a_choice():
+    assert set(boundaries.BEDS) == _choices(BedFields, "treatment")
+    assert set(boundaries.INFLOWS) == _choices(InflowFields, "treatment")
+    assert all(issubclass(k, Bed) for k in boundaries.BEDS.values())
+    assert all(issubclass(k, Inflow) for k in boundaries.INFLOWS.values())
+
+
+def test_each_role_is_built_by_name(channel_case):
+    from sphflume.geometry import build
+    for bed, inflow in (("dummy", "piston"), ("mirror", "buffer")):
+        c = channel_case(bed={"treatment": bed}, inflow={"treatment": inflow})
+        geo = build(c)[1]
+        assert type(boundaries.make_bed(c, geo)) is boundaries.BEDS[bed]
+        assert type(boundaries.make_inflow(c, geo)) is boundaries.INFLOWS[inflow]
+        assert isinstance(boundaries.make_outflow(c, geo), boundaries.OpenOutflow)
+
+
+def test_a_tank_is_closed_at_both_ends():
+    from sphflume import case as C
+    from sphflume.geometry import build
+    c = C.from_dict({"flume": {"type": "tank", "length": 0.4, "height": 0.3},
+                     "flow": {"depth": 0.2}, "numerics": {"dx": 0.01}})
+    parts, geo = build(c)
+    inflow, outflow = boundaries.make_inflow(c, geo), boundaries.make_outflow(c, geo)
+    assert type(inflow) is Inflow and type(outflow) is Outflow
+    assert inflow.discharge(1.0) == 0.0 and outflow.update(parts, 0.0) == 0
+    parts.pos[-1, 0], parts.pos[-2, 0] = -0.01, 0.41  # through the end walls
+    assert inflow.behind(parts)[-1] and outflow.behind(parts)[-2]
+    fluid = parts.kind[:-2] == 0
+    assert not (inflow.behind(parts)[:-2] | outflow.behind(parts)[:-2])[fluid].any()
