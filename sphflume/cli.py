@@ -40,7 +40,9 @@ def _extend(d, t_end):
 
 
 def _parser():
+    from . import __version__
     ap = _Parser(prog="sphflume", description="ISPH numerical flume (Tan et al. 2015)")
+    ap.add_argument("--version", action="version", version=f"sphflume {__version__}")
     sub = ap.add_subparsers(dest="cmd", required=True)
     r = sub.add_parser("run", help="run a case file")
     r.add_argument("case", help="case TOML file, e.g. cases/laminar-d010.toml")
@@ -59,9 +61,12 @@ def _parser():
     rs.add_argument("--t-end", type=float, default=None, metavar="SECONDS",
                     help="run on to this simulated time (a finished run too); the profile "
                     "is then averaged over the window before the new end")
-    c = sub.add_parser("check", help="validate a case and print it fully resolved")
-    c.add_argument("case")
-    c.add_argument("--set", action="append", default=[], metavar="KEY=VALUE")
+    c = sub.add_parser("check", help="validate a case, print it fully resolved and what it "
+                       "implies (velocities, Reynolds and Froude numbers, particles, steps, "
+                       "an estimated wall time)")
+    c.add_argument("case", help="case TOML file, e.g. cases/laminar-d010.toml")
+    c.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
+                   help="override a field, e.g. --set flow.depth=0.15 (repeatable)")
     sub.add_parser("fields", help="print the table of every case field")
     wn = sub.add_parser("windows", help="a run's section profile averaged over time windows "
                         "(from its snapshots), against the references: is it steady?")

@@ -1,0 +1,7 @@
+"""`python -m sphflume ...` is the `sphflume` command."""
+
+import sys
+
+from .cli import main
+
+sys.exit(main())
