@@ -102,9 +102,9 @@ def main(argv=None):
     except CaseError as e:
         print(f"sphflume: bad input: {e}", file=sys.stderr)
         return 2
-    for w in warnings_for(case):
-        print(f"sphflume: warning: {w}", file=sys.stderr)
     if args.cmd == "check":
+        for w in warnings_for(case):
+            print(f"sphflume: warning: {w}", file=sys.stderr)
         import tomli_w
         print(tomli_w.dumps(case.to_dict()))
         return 0

@@ -4,14 +4,16 @@ cleanly after the step, writing what it has."""
 
 import contextlib
 import signal
-import sys
 import threading
 import time
 from pathlib import Path
 
 import tomli_w
 
+from . import __version__
+from .case import warnings_for
 from .io import checkpoint, output
+from .io.run_log import Progress, RunLog
 from .post.profiles import profile_errors
 from .post.sampler import ProfileSampler, reference_profile
 from .post.summary import summarise
@@ -34,7 +36,7 @@ class RestartError(ValueError):
     """A --restart-from checkpoint that does not fit the case."""
 
 
-OUTPUTS = ("summary.json", "checkpoint.npz", "history.csv", "particles.pvd", "profile.csv",
+OUTPUTS = ("summary.json", "checkpoint.npz", "history.csv", "particles.pvd", "profile.csv", "run.log",
            "profile.png", "particles.png")
 
 
@@ -155,9 +157,10 @@ class Runner:
             st["next_ckpt"] += o.checkpoint_interval or o.interval
             self.save_checkpoint()
 
-    def loop(self, bar=None):
+    def loop(self, progress):
         """Step to run.t_end; returns (status, reason)."""
         sim, t_end = self.sim, self.case.run.t_end
+        progress.started(sim)
         with stop_signals() as stop:
             try:
                 while sim.t < t_end - 1e-12:
@@ -167,8 +170,7 @@ class Runner:
                     dt = sim.step()
                     self.st["particle_steps"] += sim.n_active
                     self.sampler.maybe_sample(sim)
-                    if bar is not None and sim.step_no % 10 == 0:
-                        _show_progress(bar, sim, dt, t_end)
+                    progress.stepped(sim, dt)
             except KeyboardInterrupt:
                 return "interrupted", stop[0] or "Ctrl-C"
             except Exception as e:  # numerical failure: keep what we have, report it
@@ -199,22 +201,6 @@ class Runner:
         return s
 
 
-def _progress_bar(case, t):
-    from tqdm import tqdm
-    return tqdm(total=case.run.t_end, initial=t, unit="s", file=sys.stderr, dynamic_ncols=True,
-                mininterval=1.0 if sys.stderr.isatty() else 30.0,
-                bar_format="{l_bar}{bar}| {n:.3f}/{total:.3f} s [{elapsed}<{remaining}] {postfix}")
-
-
-def _show_progress(bar, sim, dt, t_end):
-    a = sim.accounting()
-    bar.set_postfix_str(f"dt={dt:.2e} N={sim.n_active} ppe={sim.ppe.last_iterations} "
-                        f"in={a['particles_created']} out={a['particles_deleted']} "
-                        f"lost={a['particles_lost']}", refresh=False)
-    # update() redraws at most once a mininterval (30 s into a log file)
-    bar.update(min(sim.t, t_end) - bar.n)
-
-
 def run(case, out_dir=None, quiet=False, progress=True, resume=False, force=False,
         restart=None):
     """Run a case into out_dir (or, resume=True, continue the run checkpointed there;
@@ -222,18 +208,24 @@ def run(case, out_dir=None, quiet=False, progress=True, resume=False, force=Fals
     this case's settings, e.g. another dt); returns the summary dict."""
     _threads(case.run.threads)
     out = prepare_folder(case, out_dir, resume, force)
+    log = RunLog(out / "run.log")
+    log.line(f"sphflume {__version__}: {'resume' if resume else 'run'} of {case.case.name} "
+             f"to t = {case.run.t_end:g} s into {out}/")
+    for w in warnings_for(case):
+        log.line(f"warning: {w}", echo=True)
     runner = Runner(case, out)
     runner.start(resume, restart)
-    bar = _progress_bar(case, runner.sim.t) if progress and not quiet else None
+    progress = Progress(log, case.run.t_end, progress and not quiet)
     try:
-        status, reason = runner.loop(bar)
+        status, reason = runner.loop(progress)
     finally:
-        if bar is not None:
-            bar.n = min(runner.sim.t, case.run.t_end)
-            bar.close()
+        progress.close(runner.sim)
     runner.st["wall_before"] = runner.wall()
     runner.t0 = time.perf_counter()
-    return runner.finish(status, reason)
+    summary = runner.finish(status, reason)
+    log.line(f"{status} at t = {runner.sim.t:.4g} s after {runner.sim.step_no} steps"
+             + (f": {reason}" if reason else ""))
+    return summary
 
 
 def _restart(sim, path, case, st):

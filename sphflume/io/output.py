@@ -11,8 +11,18 @@ import numpy as np
 from ..particles import KIND_NAMES
 
 
+def _file_mode():
+    """The mode a new file gets from the user's umask (mkstemp's temporaries are 0600)."""
+    mask = os.umask(0)
+    os.umask(mask)
+    return 0o666 & ~mask
+
+
+FILE_MODE = _file_mode()
+
+
 def atomic_write(path, writer, suffix=""):
-    """Call writer(tmp_path), then rename tmp_path onto path."""
+    """Call writer(tmp_path), then rename tmp_path onto path (with the umask's mode)."""
     path = Path(path)
     # hidden and ending in .tmp: a temporary left by a kill never looks like an output
     # (readers, globs for *.npz / *.vtu); the writers are given their format explicitly
@@ -20,6 +30,7 @@ def atomic_write(path, writer, suffix=""):
     os.close(fd)
     try:
         writer(tmp)
+        os.chmod(tmp, FILE_MODE)
         os.replace(tmp, path)
     except BaseException:
         if os.path.exists(tmp):
