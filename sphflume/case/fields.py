@@ -245,6 +245,8 @@ class Output:
     average_every: float = F(0.05, "simulated time between profile samples", "s", lo=0.0,
                              lo_open=True)
     vtu: bool = F(True, "write the VTU series and .pvd")
+    plot_field: str = F("speed", "particle field that colours particles.png",
+                        choices=("speed", "u", "v", "pressure", "density"))
 
 
 SECTIONS = {"case": CaseInfo, "flume": Flume, "fluid": Fluid, "flow": Flow, "numerics": Numerics,

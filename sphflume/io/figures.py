@@ -1,46 +1,83 @@
-"""The PNG figures of a run: the section profile and the particles."""
+"""The PNG figures of a run: the section profile (velocity, or a tank's pressure) and
+the particles."""
 
 import numpy as np
 
+from ..particles import FLUID, INLET, OUTFLOW
 from .output import atomic_write
 
+FIELDS = {"speed": ("speed (m/s)", lambda P: np.hypot(*P.vel.T)),
+          "u": ("u (m/s)", lambda P: P.vel[:, 0]), "v": ("v (m/s)", lambda P: P.vel[:, 1]),
+          "pressure": ("pressure (Pa)", lambda P: P.p),
+          "density": ("density (kg/m^3)", lambda P: P.rho)}  # output.plot_field
 
-def plot_profile(path, y, u, u_ref, title, extra=None, ref_label="eq. (20)"):
+
+def _pyplot():
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
+    return plt
+
+
+def _save(fig, path, dpi=120):
+    atomic_write(path, lambda p: fig.savefig(p, dpi=dpi, format="png"), ".png")
+    _pyplot().close(fig)
+
+
+def plot_profile(path, y, u, u_ref, title, extra=None, ref_label="eq. (20)", depth=None,
+                 xlabel="u (m/s)"):
+    """A vertical profile against its reference, with the bed (y = 0) and, for a
+    velocity, u = 0 in view; the water surface at `depth` if given."""
+    plt = _pyplot()
     fig, ax = plt.subplots(figsize=(5, 5))
     ax.plot(u_ref, y, "k-", label=ref_label)
     ax.plot(u, y, "o", ms=4, label="sphflume (time-averaged)")
     for name, vals in (extra or {}).items():
         ax.plot(vals, y, "--", label=name)
-    ax.set_xlabel("u (m/s)")
+    top = depth if depth is not None else float(np.nanmax(y))
+    ax.set_ylim(0.0, 1.05 * top)
+    ax.set_xlim(left=min(0.0, float(np.nanmin(u))))
+    ax.axhline(0.0, color="0.3", lw=2)
+    if depth is not None:
+        ax.axhline(depth, color="tab:blue", lw=0.8, ls=":", label="water surface (inflow depth)")
+    ax.set_xlabel(xlabel)
     ax.set_ylabel("y above the bed (m)")
     ax.set_title(title, fontsize=9)
     ax.grid(alpha=0.3)
     ax.legend(fontsize=8)
     fig.tight_layout()
-    atomic_write(path, lambda p: fig.savefig(p, dpi=120, format="png"), ".png")
-    plt.close(fig)
+    _save(fig, path)
 
 
-def plot_particles(path, parts, title):
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+def plot_particles(path, parts, title, field="speed", section=None, depth=None):
+    """The particles coloured by `field`: the whole flume with vertical exaggeration
+    (top) and, at true scale, a window of 4 depths around the measured section (bottom)."""
+    plt = _pyplot()
     act = parts.physical()
+    label, value = FIELDS[field]
+    c = value(parts)[act]
     x, y = parts.pos[act, 0], parts.pos[act, 1]
-    span = max(x.max() - x.min(), 1e-9) / max(y.max() - y.min(), 1e-9)
-    fig, ax = plt.subplots(figsize=(min(4 + 2.5 * span, 24), 4))
-    b = (np.arange(parts.n) < parts.n_boundary)[act]
-    speed = np.hypot(*parts.vel[act].T)
-    ax.scatter(x[b], y[b], s=1, c="0.6", lw=0)
-    sc = ax.scatter(x[~b], y[~b], s=2, c=speed[~b], cmap="viridis", lw=0)
-    fig.colorbar(sc, ax=ax, label="speed (m/s)", fraction=0.03)
-    ax.set_aspect("equal")
-    ax.set_title(title, fontsize=9)
-    ax.set_xlabel("x (m)")
-    ax.set_ylabel("y (m)")
-    fig.tight_layout()
-    atomic_write(path, lambda p: fig.savefig(p, dpi=110, format="png"), ".png")
-    plt.close(fig)
+    k = parts.kind[act]
+    flow = (k == FLUID) | (k == OUTFLOW) | (k == INLET)
+    depth = depth or max(float(np.ptp(y[flow])) if flow.any() else 1.0, 1e-9)
+    section = float(np.median(x)) if section is None else section
+    fig, (top, win) = plt.subplots(2, 1, figsize=(12, 7), height_ratios=[1, 1.4],
+                                   layout="constrained")
+    lo, hi = np.percentile(c[flow], [1, 99]) if flow.any() else (0.0, 1.0)
+    kw = dict(c=c[flow], cmap="viridis", vmin=lo, vmax=hi, lw=0)
+    for ax, s in ((top, 3.0), (win, 10.0)):
+        ax.scatter(x[~flow], y[~flow], s=s, c="0.6", lw=0)
+        sc = ax.scatter(x[flow], y[flow], s=s, **kw)
+    top.set_title(f"{title} (whole flume, vertical scale exaggerated)", fontsize=9)
+    top.axvspan(section - 2 * depth, section + 2 * depth, color="k", alpha=0.08)
+    win.set_xlim(section - 2 * depth, section + 2 * depth)
+    if flow.any():
+        win.set_ylim(float(y[flow].min()) - 0.25 * depth, float(y[flow].max()) + 0.15 * depth)
+    win.set_aspect("equal")
+    win.axvline(section, color="k", lw=0.8, ls="--")
+    win.set_title(f"around the measured section x = {section:.2f} m (true scale)", fontsize=9)
+    for ax in (top, win):
+        ax.set_xlabel("x (m)")
+        ax.set_ylabel("y (m)")
+    fig.colorbar(sc, ax=[top, win], label=label, fraction=0.03)
+    _save(fig, path, dpi=110)

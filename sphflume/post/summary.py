@@ -34,7 +34,8 @@ def summarise(case, sim, sampler, out, wall, particle_steps):
     if mean is not None:
         section = _channel_section if case.flume.type == "channel" else _tank_section
         s.update(section(case, sim, sampler, out, *mean))
-    figures.plot_particles(out / "particles.png", P, f"{case.case.name}, t = {sim.t:.2f} s")
+    figures.plot_particles(out / "particles.png", P, f"{case.case.name}, t = {sim.t:.2f} s",
+                           case.output.plot_field, case.output.section, sim.geometry.depth)
     return s
 
 
@@ -48,7 +49,9 @@ def _channel_section(case, sim, sampler, out, uv, pm):
     u_ref = reference_profile(case, y, depth, u)
     s.update(profile_section_x_m=case.output.section, profile_samples=sampler.n,
              near_bed_u_m_per_s=float(u[0]), near_bed_u_ref_m_per_s=float(u_ref[0]))
-    title = f"{case.case.name}: x = {case.output.section:.2f} m"
+    t1 = sim.t
+    title = (f"{case.case.name}: x = {case.output.section:.2f} m, averaged over "
+             f"t = {sampler.t_start:.3g}-{t1:.3g} s")
     extra, plots = {}, {}
     if case.u_max > 0:  # eq. (20) needs a positive slope
         l2, linf = profile_errors(u, u_ref)
@@ -66,7 +69,7 @@ def _channel_section(case, sim, sampler, out, uv, pm):
         title += f", m = {m:.2f}"
     output.write_profile_csv(out / "profile.csv", y, u, u_ref, extra)
     figures.plot_profile(out / "profile.png", y, u, u_ref, title, plots,
-                        "eq. (21), m = 6" if case.turbulent else "eq. (20)")
+                         "eq. (21), m = 6" if case.turbulent else "eq. (20)", depth)
     if case.flume.slope > 0:
         try:  # the averaging window's snapshots, as `sphflume budget` reads them
             meta = stress_budget(out, case=case, geometry=sim.geometry)[1]
@@ -96,4 +99,8 @@ def _tank_section(case, sim, sampler, out, uv, pm):
              speed_rms_over_sqrt_gH=round(float(np.sqrt((speed ** 2).mean()) / np.sqrt(g * depth)), 5))
     output.write_profile_csv(out / "profile.csv", y, u, np.zeros_like(u),
                              {"p": pm, "p_ref": p_ref})
+    figures.plot_profile(out / "profile.png", y, pm, p_ref,
+                         f"{case.case.name}: pressure at x = {case.output.section:.2f} m, "
+                         f"averaged over t = {sampler.t_start:.3g}-{sim.t:.3g} s, L2 = {l2:.4f}",
+                         ref_label="hydrostatic", depth=depth, xlabel="p (Pa)")
     return s
