@@ -103,12 +103,32 @@ def main(argv=None):
         print(f"sphflume: bad input: {e}", file=sys.stderr)
         return 2
     if args.cmd == "check":
-        for w in warnings_for(case):
-            print(f"sphflume: warning: {w}", file=sys.stderr)
-        import tomli_w
-        print(tomli_w.dumps(case.to_dict()))
-        return 0
+        return _check(case)
     return _run(case, args)
+
+
+def _rounded(v):
+    """Floats to 12 significant digits for display (3.5300000000000002 -> 3.53)."""
+    if isinstance(v, float):
+        return float(f"{v:.12g}")
+    if isinstance(v, dict):
+        return {k: _rounded(x) for k, x in v.items()}
+    if isinstance(v, list):
+        return [_rounded(x) for x in v]
+    return v
+
+
+def _check(case):
+    """`check`: the resolved case, what it implies, and its warnings."""
+    import tomli_w
+
+    from .case.preflight import derived, format_rows
+    print(tomli_w.dumps(_rounded(case.to_dict())))
+    print("# what the case implies")
+    print("\n".join("# " + line for line in format_rows(derived(case)).splitlines()))
+    for w in warnings_for(case):
+        print(f"sphflume: warning: {w}", file=sys.stderr)
+    return 0
 
 
 def _prepare_resume(args):

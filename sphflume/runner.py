@@ -197,6 +197,7 @@ class Runner:
                  resumed=self.st["resumed"])
         if reason:
             s["reason"] = reason
+        s.update({k: float(f"{v:.10g}") for k, v in s.items() if isinstance(v, float)})
         output.write_json(self.out / "summary.json", s)
         return s
 

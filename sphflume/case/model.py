@@ -25,6 +25,7 @@ class Case:
     outflow: Outflow
     run: Run
     output: Output
+    remarks: tuple = ()  # what validation changed, said as warnings (e.g. a clamped interval)
 
     # derived quantities -------------------------------------------------
     @property

@@ -139,21 +139,32 @@ def _feed_and_length(c):
                         "(eq. 20 needs a positive slope)")
     if u is None:
         u = log_law_mean(flow.depth, c.u_star, c.fluid.nu) if c.turbulent else 2.0 / 3.0 * c.u_max
+    if c.flow.feed_velocity is None:
+        _within_limits("flow", "feed_velocity", u, "eq. (20) or the log law")
+    if length is None and fl.bed:
+        length = fl.bed[-1][0]  # the bed polyline ends at the outflow
     if length is None:
         length = c.development_length(max(u, 1e-12)) + fl.measured_length
         length = math.ceil(length / num.dx) * num.dx
+        _within_limits("flume", "length", length, "the development length plus "
+                       "flume.measured_length")
     if length < 8 * c.h:
         raise CaseError("flume.length", length, f"must be at least 8 h = {8 * c.h:g} m")
     return u, length
 
 
-def _not_after_end(c, key, value):
-    if value is not None and value > c.run.t_end:
-        raise CaseError(key, value, f"must not exceed run.t_end = {c.run.t_end:g} s")
+def _clamped(c, key, value, remarks):
+    """value, or run.t_end if it is longer than the run (with a remark)."""
+    if value is None or value <= c.run.t_end:
+        return value
+    remarks.append(f"{key} = {value:g} s is longer than run.t_end = {c.run.t_end:g} s: "
+                   f"{c.run.t_end:g} s is used")
+    return c.run.t_end
 
 
-def _output_times(c, length):
-    """(section, averaging window) of the output, checked against the flume and the run."""
+def _output_times(c, length, remarks):
+    """The output's section, averaging window, snapshot and checkpoint intervals,
+    checked against the flume and clamped to the run."""
     section = c.output.section
     if section is None:
         section = (length - c.flume.measured_length / 2) if c.flume.type == "channel" else length / 2
@@ -162,10 +173,51 @@ def _output_times(c, length):
     window = c.output.average_window
     if window is None:
         window = min(0.2 * c.run.t_end, 5.0)
-    _not_after_end(c, "output.average_window", window)
-    _not_after_end(c, "output.interval", c.output.interval)
-    _not_after_end(c, "output.checkpoint_interval", c.output.checkpoint_interval)
-    return section, window
+    o = c.output
+    return dict(section=float(section),
+                average_window=float(_clamped(c, "output.average_window", window, remarks)),
+                interval=_clamped(c, "output.interval", o.interval, remarks),
+                checkpoint_interval=_clamped(c, "output.checkpoint_interval",
+                                             o.checkpoint_interval, remarks))
+
+
+def _bed_polyline(c, length):
+    """A bed polyline must start at the inflow (x = 0) with a flat first segment (the
+    inflow columns stand on it), end at the outflow (or the tank's end wall) and stay
+    inside the walls: below the inflow's water surface, above the walls' foot
+    (flume.height below the inflow bed)."""
+    bed = c.flume.bed
+    if not bed:
+        return
+    xs, ys = [p[0] for p in bed], [p[1] for p in bed]
+    if any(b <= a for a, b in zip(xs, xs[1:])):
+        raise CaseError("flume.bed", bed, "x must increase along the polyline")
+    if len(bed) < 2 or abs(xs[0]) > 1e-9:
+        raise CaseError("flume.bed", bed, "must start at the inflow, x = 0, with at least "
+                        "two points")
+    if abs(ys[1] - ys[0]) > 1e-9:
+        raise CaseError("flume.bed", bed, "must be flat at the inflow: the first segment "
+                        f"from x = 0 to x = {xs[1]:g} m must be level")
+    if abs(xs[-1] - length) > 0.5 * c.numerics.dx:
+        raise CaseError("flume.bed", bed, f"must end at the outflow, x = flume.length = "
+                        f"{length:g} m (its last point is at x = {xs[-1]:g} m)")
+    top, foot = ys[0] + c.flow.depth, ys[0] - c.flume.height
+    for x, y in bed:
+        if not foot < y < top:
+            raise CaseError("flume.bed", [x, y], f"point at x = {x:g} m must lie inside the "
+                            f"walls: above {foot:g} m (flume.height below the inflow bed) and "
+                            f"below the inflow's water surface {top:g} m")
+
+
+def _within_limits(section, name, value, what):
+    """A derived value checked against the limits of its field, named as derived."""
+    from .fields import SECTIONS
+    f = next(f for f in dataclasses.fields(SECTIONS[section]) if f.name == name)
+    try:
+        _check(section, f, value)
+    except CaseError as e:
+        raise CaseError(f"{section}.{name}", value, f"{e.allowed} (derived from {what}; give "
+                        "it explicitly or change those)") from None
 
 
 def _combinations(c):
@@ -186,17 +238,15 @@ def _combinations(c):
                         f"{c.bed.treatment!r}: the no-slip beds have their own friction")
     if isinstance(num.dt, float) and num.dt < num.dt_min:
         raise CaseError("numerics.dt", num.dt, f"must be >= numerics.dt_min = {num.dt_min:g} s")
-    if fl.bed:
-        xs = [p[0] for p in fl.bed]
-        if any(b <= a for a, b in zip(xs, xs[1:])):
-            raise CaseError("flume.bed", fl.bed, "x must increase along the polyline")
 
 
 def resolve(c):
     """Fill derived defaults and check cross-field rules."""
     _combinations(c)
     u, length = _feed_and_length(c)
-    section, window = _output_times(c, length)
+    _bed_polyline(c, length)
+    remarks = []
+    out = _output_times(c, length, remarks)
     buffer = c.outflow.buffer if c.outflow.buffer is not None else 3 * c.h
     if buffer <= 2 * c.h:
         raise CaseError("outflow.buffer", buffer, f"must be longer than 2 h = {2 * c.h:g} m")
@@ -210,10 +260,11 @@ def resolve(c):
         c,
         flume=dataclasses.replace(c.flume, length=float(length)),
         flow=dataclasses.replace(c.flow, feed_velocity=float(u)),
-        output=dataclasses.replace(c.output, section=float(section), average_window=float(window)),
+        output=dataclasses.replace(c.output, **out),
         outflow=dataclasses.replace(c.outflow, buffer=float(buffer)),
         numerics=dataclasses.replace(c.numerics, surface_filter_components=comps),
         pressure=dataclasses.replace(c.pressure, fs_interior_divergence=float(fsd)),
+        remarks=tuple(remarks),
     )
 
 
@@ -235,7 +286,8 @@ def load(path, overrides=()):
 
 def warnings_for(c):
     """Non-fatal remarks about a valid case (printed by the runner)."""
-    out = []
+    from .preflight import regime_warnings
+    out = list(c.remarks) + regime_warnings(c)
     # a developed inflow has no development zone
     if (c.flume.type == "channel" and c.fluid.nu > 0 and c.flow.feed_velocity > 0
             and c.flow.inflow_profile == "uniform"):

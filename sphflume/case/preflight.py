@@ -1,0 +1,68 @@
+"""What a case implies before it runs (`sphflume check`): its velocities, Reynolds and
+Froude numbers, development length, particle count, number of steps and an estimate
+of the wall time."""
+
+import math
+
+# measured time-stepping rate of laminar-d010 at dx = 0.005 on 2 threads (`make run`,
+# 2026-12-16: 0.35 M particle-steps/s); the estimate scales with the particle count
+RATE_PARTICLE_STEPS_PER_S = 3.5e5
+LAMINAR_RE = 500.0  # open-channel flow, Re = U_mean d / nu: laminar below about 500
+
+
+def derived(case):
+    """(name, value, unit) rows of what the case implies."""
+    from ..geometry import build
+    c, rows = case, []
+    g, d, nu = c.fluid.gravity, c.flow.depth, c.fluid.nu
+    u = c.flow.feed_velocity
+    if c.flume.type == "channel":
+        if c.flume.slope > 0:
+            rows.append(("U_max of eq. (20)" if not c.turbulent else "u* = sqrt(g d S0)",
+                         c.u_max if not c.turbulent else c.u_star, "m/s"))
+        rows += [("mean (feed) velocity U_feed", u, "m/s"),
+                 ("Reynolds number U_feed d / nu", u * d / nu, "-"),
+                 ("Froude number U_feed / sqrt(g d)", u / math.sqrt(g * d), "-"),
+                 ("estimated development length", c.development_length(max(u, 1e-12)), "m"),
+                 ("transit time to the section", c.output.section / max(u, 1e-12), "s")]
+    parts, _ = build(c)
+    n = int(parts.physical().sum())
+    dt = c.numerics.dt if c.numerics.dt != "auto" else _adaptive_dt(c)
+    steps = math.ceil(c.run.t_end / dt)
+    rows += [("particles (fluid and boundary)", n, "-"),
+             ("time step" + (" (adaptive, estimated)" if c.numerics.dt == "auto" else ""), dt, "s"),
+             ("steps", steps, "-"),
+             ("estimated wall time on 2 cores", n * steps / RATE_PARTICLE_STEPS_PER_S / 60, "min")]
+    return rows
+
+
+def _adaptive_dt(c):
+    """The adaptive step's limits for the feed velocity (the flow's own may be faster)."""
+    num = c.numerics
+    umax = max(c.flow.feed_velocity * (1.5 if not c.turbulent else 1.1), 1e-6)
+    return min(num.cfl * c.h / umax, 0.125 * c.h ** 2 / c.fluid.nu,
+               0.25 * math.sqrt(c.h / c.fluid.gravity), num.dt_max)
+
+
+def regime_warnings(case):
+    """A laminar case outside the laminar range, a supercritical flow."""
+    c, out = case, []
+    if c.flume.type != "channel" or c.flow.feed_velocity <= 0:
+        return out
+    u, d = c.flow.feed_velocity, c.flow.depth
+    re, fr = u * d / c.fluid.nu, u / math.sqrt(c.fluid.gravity * d)
+    if not c.turbulent and re > LAMINAR_RE:
+        out.append(f"Reynolds number U_feed d / nu = {re:.0f}: above the laminar range "
+                   f"(about {LAMINAR_RE:.0f} for open-channel flow) with turbulence.model = "
+                   "'none'; eq. (20) will not describe it")
+    if fr > 1:
+        out.append(f"Froude number U_feed / sqrt(g d) = {fr:.2f} > 1: supercritical flow")
+    return out
+
+
+def format_rows(rows):
+    def fmt(v):
+        return f"{v:d}" if isinstance(v, int) else f"{v:.4g}"
+    w = max(len(r[0]) for r in rows)
+    return "\n".join(f"{name:<{w}}  {fmt(v)} {unit if unit != '-' else ''}".rstrip()
+                     for name, v, unit in rows)
