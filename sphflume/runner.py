@@ -125,8 +125,7 @@ class Runner:
             ref = reference_profile(case, self.sampler.y, sim.geometry.depth, res[:, 0])
             row["l2_error"] = float(profile_errors(res[:, 0], ref)[0])
         history.append(row)
-        output.write_text(self.out / "history.csv", ",".join(history[0]) + "\n" + "".join(
-            ",".join(f"{v:.6g}" for v in r.values()) + "\n" for r in history))
+        output.write_rows(self.out / "history.csv", history)
 
     def snapshot(self):
         """history.csv, and the state as VTU (ParaView) and npz (numpy)."""

@@ -38,11 +38,11 @@ def test_flume_profile_shape(flume):
     d = np.genfromtxt(out / "profile.csv", delimiter=",", names=True)
     # the no-slip bed has begun to act: the bottom row is slower than the surface and
     # slower than the feed velocity; the profile grows with height
-    assert d["u"][0] < 0.8 * d["u"][-1]
-    assert d["u"][0] < c.flow.feed_velocity
-    assert np.all(np.diff(d["u"]) > -0.01)
+    assert d["u_m_per_s"][0] < 0.8 * d["u_m_per_s"][-1]
+    assert d["u_m_per_s"][0] < c.flow.feed_velocity
+    assert np.all(np.diff(d["u_m_per_s"]) > -0.01)
     # discharge through the section within 10% of the piston's
-    q = np.sum(d["u"]) * c.numerics.dx
+    q = np.sum(d["u_m_per_s"]) * c.numerics.dx
     assert q == pytest.approx(c.flow.feed_velocity * 0.1, rel=0.10)
 
 
@@ -66,9 +66,9 @@ def test_windows_judge_the_development(flume, capsys):
     assert main(["windows", str(out), "--window", "1"]) == 0
     rows = np.genfromtxt(out / "profile_windows.csv", delimiter=",", names=True)
     assert list(rows["samples"]) == [1, 1, 1, 1]
-    assert list(rows["t1"]) == [1, 2, 3, 4]
+    assert list(rows["t1_s"]) == [1, 2, 3, 4]
     assert np.all(np.diff(rows["l2"]) < 0), rows["l2"]
-    assert rows["u_first"][-1] < rows["u_first"][0]  # the bed slows the first row
+    assert rows["u_first_m_per_s"][-1] < rows["u_first_m_per_s"][0]  # the bed slows the first row
     assert np.isnan(rows["change"][0]) and np.all(rows["change"][1:] > 0.005), rows["change"]
     assert "L2" in capsys.readouterr().out
     assert main(["windows", str(out), "--window", "0"]) == 2
@@ -83,10 +83,10 @@ def test_budget_of_the_laminar_flume(flume, capsys):
     assert main(["budget", str(out), "--reach", "0.4"]) == 0
     b = np.genfromtxt(out / "stress_budget.csv", delimiter=",", names=True)
     assert b.size == 8 and np.all(b["samples"] > 0)
-    np.testing.assert_allclose(b["uniform"], c.gvec[0] * (0.1 - b["y"]))
+    np.testing.assert_allclose(b["uniform_m2_per_s2"], c.gvec[0] * (0.1 - b["y_m"]))
     core = slice(2, -2)
-    assert abs(b["reynolds"][core].sum()) < 0.05 * b["viscous"][core].sum()
-    assert np.all(b["sps"] == 0)
+    assert abs(b["reynolds_m2_per_s2"][core].sum()) < 0.05 * b["viscous_m2_per_s2"][core].sum()
+    assert np.all(b["sps_m2_per_s2"] == 0)
     assert "uniform flow's shear" in capsys.readouterr().out
     # the summary's share is the default budget's (0.5 m reach, last window); developing
     # from the plug the flume carries less than a uniform flow (measured 41% at 4 s)

@@ -30,7 +30,7 @@ def test_still_water_is_hydrostatic_after_2s(tank):
     # mean pressure profile over the last second against rho0 g (H - y): measured 0.03%
     assert s["pressure_profile_l2_error"] < 0.02
     data = np.genfromtxt(out / "profile.csv", delimiter=",", names=True)
-    assert np.all(np.diff(data["p"]) < 0)  # pressure falls monotonically upward
+    assert np.all(np.diff(data["p_Pa"]) < 0)  # pressure falls monotonically upward
 
 
 def test_still_water_stays_at_rest(tank):

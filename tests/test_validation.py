@@ -24,7 +24,7 @@ def test_laminar_profile_matches_eq20(name, tmp_path):
     # steadiness: the instantaneous error changed by less than 1% (absolute) over the last
     # quarter of the run
     h = np.genfromtxt(tmp_path / "history.csv", delimiter=",", names=True)
-    late = h["l2_error"][h["t"] >= 0.75 * c.run.t_end]
+    late = h["l2_error"][h["t_s"] >= 0.75 * c.run.t_end]
     assert late.max() - late.min() < 0.01
     assert s["profile_l2_error"] <= 0.03
 

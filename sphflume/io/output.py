@@ -84,9 +84,32 @@ def write_npz(path, parts, t, step, extra=None):
     atomic_write(path, w, ".npz")
 
 
-def write_profile_csv(path, y, u, u_ref, extra=None):
-    cols = {"y": y, "u": u, "u_ref": u_ref, **(extra or {})}
-    lines = [",".join(cols)]
-    for row in zip(*cols.values()):
+# the unit of every column a run's CSV files hold, written into the header as name_unit
+UNITS = {"y": "m", "u": "m_per_s", "u_ref": "m_per_s", "u_log_law": "m_per_s",
+         "u_power_fit": "m_per_s", "p": "Pa", "p_ref": "Pa", "t": "s", "t0": "s", "t1": "s",
+         "dt": "s", "u_bed": "m_per_s", "u_top": "m_per_s", "u_first": "m_per_s",
+         "u_first_ref": "m_per_s", "u_top_ref": "m_per_s", "nu_t": "m2_per_s",
+         "reynolds": "m2_per_s2", "sps": "m2_per_s2", "viscous": "m2_per_s2",
+         "total": "m2_per_s2", "uniform": "m2_per_s2"}
+
+
+def header(name):
+    """A column's CSV name: name_unit (e.g. u_m_per_s), or the name if dimensionless."""
+    return f"{name}_{UNITS[name]}" if name in UNITS else name
+
+
+def write_csv(path, columns):
+    """A table of equal-length columns {name: values}, units in the header."""
+    lines = [",".join(header(k) for k in columns)]
+    for row in zip(*columns.values()):
         lines.append(",".join(f"{v:.6g}" for v in row))
     write_text(path, "\n".join(lines) + "\n")
+
+
+def write_rows(path, rows):
+    """A table of rows (dicts with the same keys), units in the header."""
+    write_csv(path, {k: [r[k] for r in rows] for k in rows[0]})
+
+
+def write_profile_csv(path, y, u, u_ref, extra=None):
+    write_csv(path, {"y": y, "u": u, "u_ref": u_ref, **(extra or {})})

@@ -70,9 +70,7 @@ def window_profiles(run_dir, window):
             row["l2_log_law"] = profile_errors(u, u_log)[0]
         rows.append(row)
     if rows:
-        keys = list(rows[0])
-        output.write_text(d / "profile_windows.csv", ",".join(keys) + "\n" + "".join(
-            ",".join(f"{r[k]:.6g}" for k in keys) + "\n" for r in rows))
+        output.write_rows(d / "profile_windows.csv", rows)
     return rows
 
 
@@ -118,8 +116,7 @@ def stress_budget(run_dir, t0=None, reach=0.5, case=None, geometry=None):
     b = shear_stress_budget(np.concatenate(ys), np.concatenate(us), np.concatenate(vs),
                                      np.concatenate(nts), depth, dx, case.fluid.nu, case.gvec[0])
     keys = ["y", "samples", "u", "nu_t", "reynolds", "sps", "viscous", "total", "uniform"]
-    output.write_text(d / "stress_budget.csv", ",".join(keys) + "\n" + "".join(
-        ",".join(f"{b[k][i]:.6g}" for k in keys) + "\n" for i in range(b["y"].size)))
+    output.write_csv(d / "stress_budget.csv", {k: b[k] for k in keys})
     meta = dict(t0=files[0][0], t1=files[-1][0], snapshots=len(files), x0=x0, x1=x1,
                 carried_fraction=carried_fraction(b, case.h, depth))
     return b, meta
