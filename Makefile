@@ -1,4 +1,4 @@
-# Two commands: `make run` (default case) and `make test`.
+# Two commands: `make run` (the paper's laminar case) and `make test`; `make demo` is the tutorial.
 PY ?= python3
 VENV := .venv
 BIN := $(VENV)/bin
@@ -7,7 +7,7 @@ export OPENBLAS_NUM_THREADS := 1
 export OMP_NUM_THREADS := 1
 export MKL_NUM_THREADS := 1
 
-.PHONY: run test validate bench clean
+.PHONY: run demo test validate bench clean
 
 $(BIN)/python:
 	$(PY) -m venv $(VENV)
@@ -19,6 +19,9 @@ $(VENV)/.installed: $(BIN)/python pyproject.toml
 
 run: $(VENV)/.installed
 	$(BIN)/sphflume run $(CASE)
+
+demo: $(VENV)/.installed
+	$(BIN)/sphflume run cases/tutorial.toml --force
 
 test: $(VENV)/.installed
 	$(BIN)/python -m pytest -q
