@@ -101,5 +101,5 @@ def test_mixing_length_carries_the_uniform_flow_stress(budgets):
     b = budgets["mixing-length"][0]
     # the eddy term carries it, not the resolved fluctuations or nu0
     core = slice(2, -2)
-    assert b["sps_m2_per_s2"][core].sum() > 5 * abs(b["reynolds_m2_per_s2"][core].sum())
-    assert b["sps_m2_per_s2"][core].sum() > 20 * b["viscous_m2_per_s2"][core].sum()
+    assert b["sps"][core].sum() > 5 * abs(b["reynolds"][core].sum())
+    assert b["sps"][core].sum() > 20 * b["viscous"][core].sum()

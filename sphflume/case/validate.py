@@ -297,7 +297,7 @@ def warnings_for(c):
             out.append(f"output.section = {c.output.section:g} m lies inside the estimated "
                        f"development zone ({ldev:.2f} m, {src}): the profile "
                        "will not be developed")
-    if c.flume.type == "channel" and c.flow.feed_velocity > 0:
+    if c.flume.type == "channel" and c.flow.feed_velocity > 0 and c.flow.start != "developed":
         # the profile window must see fluid that entered through the inlet
         transit = c.output.section / c.flow.feed_velocity
         if c.run.t_end - c.output.average_window < transit:
