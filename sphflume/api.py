@@ -16,26 +16,12 @@ from pathlib import Path
 import numpy as np
 
 
-def _override_strings(overrides):
-    """'section.key=value' strings from a dict {"flow.depth": 0.15} or
-    {"flow": {"depth": 0.15}} (values as TOML would write them)."""
-    import tomli_w
-    out = []
-    for key, value in (overrides or {}).items():
-        if isinstance(value, dict):
-            out += _override_strings({f"{key}.{k}": v for k, v in value.items()})
-            continue
-        text = tomli_w.dumps({"v": value}).split("=", 1)[1].strip()
-        out.append(f"{key}={text}")
-    return out
-
-
 def load_case(path, overrides=None):
     """A validated Case from a TOML file, with fields overridden by a dict
     ({"flow.depth": 0.15} or {"flow": {"depth": 0.15}}); a bad value raises
     sphflume.case.CaseError naming the field, its value and what is allowed."""
     from .case import load
-    return load(path, _override_strings(overrides))
+    return load(path, overrides or {})
 
 
 class Run:

@@ -119,3 +119,65 @@ def test_mixing_length_over_the_fixed_wall_warns():
     c = C.load(ROOT / "cases" / "turbulent-d010.toml", ["turbulence.model=mixing-length"])
     assert any("bed.treatment = 'mirror'" in w for w in C.warnings_for(c))
     assert not any("mixing-length" in w for w in C.warnings_for(C.load(ROOT / "cases" / "loglaw-d010.toml")))
+
+
+@pytest.mark.parametrize("bed, says", [
+    ([[0.1, 0.0], [3.53, 0.0]], "must start at the inflow"),
+    ([[0.0, 0.0], [1.0, -0.05], [3.53, 0.0]], "must be flat at the inflow"),
+    ([[0.0, 0.0], [1.0, 0.0], [2.0, 0.12], [3.53, 0.0]], "inside the walls"),
+    ([[0.0, 0.0], [1.0, 0.0], [2.0, -0.6], [3.53, 0.0]], "inside the walls"),
+    ([[0.0, 0.0], [1.0, 0.0], [2.0, 0.0]], "must end at the outflow"),
+])
+def test_bed_polyline_checks(bed, says):
+    with pytest.raises(C.CaseError, match=says) as e:
+        C.load(ROOT / "cases" / "laminar-d010.toml", {"flume.bed": bed, "flume.length": 3.53})
+    assert e.value.key == "flume.bed" and "\n" not in str(e.value)
+
+
+def test_a_bed_polyline_gives_the_length():
+    c = C.load(ROOT / "cases" / "laminar-d010.toml",
+               {"flume.bed": [[0.0, 0.0], [1.0, 0.0], [1.5, -0.1], [2.5, 0.0]]})
+    assert c.flume.length == 2.5
+
+
+def test_derived_values_meet_the_limits_of_given_ones():
+    """A slope that derives a 100+ m flume is refused as a given length would be."""
+    with pytest.raises(C.CaseError, match="derived from the development length") as e:
+        C.load(ROOT / "cases" / "laminar-d010.toml", {"flume.slope": 0.02})
+    assert e.value.key == "flume.length" and "<= 100 m" in str(e.value)
+
+
+def test_intervals_longer_than_the_run_are_clamped_with_a_warning():
+    c = C.load(ROOT / "cases" / "laminar-d010.toml", {"run.t_end": 0.5})
+    assert c.output.interval == 0.5
+    assert any("output.interval = 1 s is longer than run.t_end" in w for w in C.warnings_for(c))
+
+
+def test_regime_warnings():
+    """A laminar case made turbulent and supercritical by its slope (Re ~ 3,300,
+    Fr ~ 3.3) is warned about; the shipped laminar cases are not."""
+    c = C.load(ROOT / "cases" / "laminar-d010.toml", {"flume.slope": 0.01, "flume.length": 3.0})
+    w = " ".join(C.warnings_for(c))
+    assert "above the laminar range" in w and "supercritical" in w
+    for name in ("laminar-d010", "laminar-d020", "tutorial"):
+        assert not any("laminar range" in x or "supercritical" in x
+                       for x in C.warnings_for(C.load(ROOT / "cases" / f"{name}.toml")))
+
+
+def test_check_is_a_pre_flight(capsys):
+    """`sphflume check`: the resolved case with rounded floats, and what it implies."""
+    from sphflume.cli import main
+    assert main(["check", str(ROOT / "cases" / "laminar-d010.toml")]) == 0
+    out = capsys.readouterr().out
+    assert "length = 3.53\n" in out and "3.5300000000000002" not in out
+    rows = {k.strip(): v for k, v in (line[2:].rsplit("  ", 1) for line in out.splitlines()
+                                      if line.startswith("# ") and "  " in line)}
+    assert float(rows["Reynolds number U_feed d / nu"].split()[0]) == pytest.approx(130.8, abs=0.1)
+    assert int(rows["particles (fluid and boundary)"].split()[0]) > 16000
+    assert rows["steps"].strip() == "20000"
+    assert "estimated wall time on 2 cores" in rows
+
+
+def test_overrides_as_a_dict():
+    c = C.load(ROOT / "cases" / "laminar-d010.toml", {"flow": {"depth": 0.15}, "case.name": "x"})
+    assert c.flow.depth == 0.15 and c.case.name == "x"

@@ -268,8 +268,24 @@ def resolve(c):
     )
 
 
+def override_strings(overrides):
+    """'section.key=value' strings from a dict {"flow.depth": 0.15} or
+    {"flow": {"depth": 0.15}} (values written as TOML), or the strings as given."""
+    if not isinstance(overrides, dict):
+        return list(overrides or ())
+    import tomli_w
+    out = []
+    for key, value in overrides.items():
+        if isinstance(value, dict):
+            out += override_strings({f"{key}.{k}": v for k, v in value.items()})
+            continue
+        text = tomli_w.dumps({"v": value}).split("=", 1)[1].strip()
+        out.append(f"{key}={text}")
+    return out
+
+
 def load(path, overrides=()):
-    """Read, override and validate a case file."""
+    """Read, override ('section.key=value' strings, or a dict) and validate a case file."""
     p = Path(path)
     if not p.is_file():
         raise CaseError("case file", str(path), "no such file")
@@ -279,7 +295,7 @@ def load(path, overrides=()):
         raise CaseError("case file", str(path), f"cannot be read ({e.strerror})") from None
     except (tomllib.TOMLDecodeError, UnicodeDecodeError) as e:
         raise CaseError("case file", str(path), f"is not valid TOML ({e})") from None
-    data = apply_overrides(data, overrides)
+    data = apply_overrides(data, override_strings(overrides))
     data.setdefault("case", {}).setdefault("name", p.stem)
     return from_dict(data)
 
