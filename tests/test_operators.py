@@ -113,7 +113,7 @@ def _wall_and_fluid(lattice, dx=0.01, n=24):
     return pos, kind, nb, vol, L, rho
 
 
-def test_wall_source_sees_only_the_fluid_flux(lattice):
+def test_wall_divergence_sees_only_the_fluid_flux(lattice):
     pos, kind, nb, vol, L, _ = _wall_and_fluid(lattice)
     args = (nb.indptr, nb.j, nb.rx, nb.ry, nb.fij, vol, L)
     x = pos[:, 0]
