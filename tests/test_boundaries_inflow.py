@@ -85,15 +85,18 @@ def test_developed_turbulent_inflow_is_the_log_law(channel_case):
                        rtol=0.01)
 
 
-def test_buffer_pressure_is_hydrostatic(channel_case):
-    """Fluid near the inlet at P = P_h + P'(row): the buffer takes P_h alone."""
-    c = _case(channel_case, inflow={"treatment": "buffer"})
+@pytest.mark.parametrize("mode", ["zero-gradient", "hydrostatic"])
+def test_buffer_pressure_is_hydrostatic_plus_the_fluids_row_mean_or_hydrostatic(mode, channel_case):
+    """Fluid near the inlet at P = P_h + P'(row): the zero-gradient buffer takes each row's
+    P', the hydrostatic buffer P_h alone (inflow.buffer_pressure)."""
+    c = _case(channel_case, inflow={"treatment": "buffer", "buffer_pressure": mode})
     sim = Simulation(c)
     P, pc = sim.parts, sim.inflow
-    dx = c.numerics.dx
-    p_h = 1000.0 * 9.81 * np.maximum(c.flow.depth - P.pos[:, 1], 0.0)
-    P.p[:] = p_h + 7.0 * np.floor(P.pos[:, 1] / dx) + 3.0  # P' of row k: 7 k + 3 Pa
+    dx, yb = c.numerics.dx, pc.yb
+    p_h = 1000.0 * 9.81 * np.maximum(c.flow.depth - (P.pos[:, 1] - yb), 0.0)
+    row = np.floor((P.pos[:, 1] - yb) / dx)
+    P.p[:] = p_h + 7.0 * row + 3.0  # P' of row k: 7 k + 3 Pa
     pc.prescribe_pressure(P, p_h)
     b = P.kind == INLET
-    assert np.allclose(P.p[b], p_h[b], atol=1e-9)
-    assert not np.allclose(P.p[~b & (P.kind == FLUID)], p_h[~b & (P.kind == FLUID)])
+    expect = p_h[b] + (7.0 * row[b] + 3.0 if mode == "zero-gradient" else 0.0)
+    assert np.allclose(P.p[b], expect, atol=1e-9)

@@ -4,6 +4,7 @@ inlet buffer, and the tank's closed end wall."""
 import numpy as np
 
 from ..particles import FLUID
+from .rows import row_means, row_of
 
 
 class Inflow:
@@ -119,8 +120,8 @@ class InletBuffer(MeltingPiston):
     """inflow.treatment = 'buffer': the piston's three columns as open INLET particles
     as deep as the water, each row moving at its own inflow velocity (uniform U_feed,
     or the developed profile at the same discharge) and melting on its own, with a
-    prescribed (Dirichlet) hydrostatic pressure: no wall at the inlet, so no corner with
-    the bed or the surface."""
+    prescribed (Dirichlet) pressure: no wall at the inlet, so no corner with the bed
+    or the surface."""
 
     def __init__(self, case, geometry):
         super().__init__(case, geometry)
@@ -130,6 +131,9 @@ class InletBuffer(MeltingPiston):
         shape = (case.developed_shape(eta) if case.flow.inflow_profile == "developed"
                  else np.ones(n))
         self.row_shape = shape / shape.mean()  # the discharge stays U_feed d exactly
+        self.hydrostatic = case.inflow.buffer_pressure == "hydrostatic"
+        self.h = case.h
+        self.yb = geometry.bed_height(0.0)
 
     def advance(self, parts, t, dt):
         ur = self.velocity(t + dt) * self.row_shape  # per row
@@ -143,9 +147,17 @@ class InletBuffer(MeltingPiston):
             parts.pos[idx[due], 0] -= self.dx
 
     def prescribe_pressure(self, parts, p_hydro):
-        """The buffer's pressure is hydrostatic, P' = 0 (the dynamic part vanishes at the
-        inlet). A zero-gradient copy of the fluid's row-wise P' lags the fluid by a step;
-        at d = 0.4 m, dx = 0.005, dt = 2e-3 that feedback grew into an inlet oscillation
-        that pushed a bed particle back through the inlet (measured, docs/validation.md),
-        where the hydrostatic buffer runs stable with the same profiles."""
-        parts.p[self.sl] = p_hydro[self.sl]
+        """P_h plus, row by row, the mean P' = P - P_h of the fluid within 2h downstream
+        of the inlet (zero normal gradient of P'), or P_h alone
+        (inflow.buffer_pressure = 'hydrostatic'). The zero-gradient copy lags the fluid
+        by a step; at d = 0.4 m, dx = 0.005, dt = 2e-3 that feedback grows."""
+        if self.hydrostatic:
+            parts.p[self.sl] = p_hydro[self.sl]
+            return
+        x, y = parts.pos[:, 0], parts.pos[:, 1]
+        up = (parts.kind == FLUID) & (x < self.x_melt + 2 * self.h)
+        if not up.any():
+            return
+        _, (pp,) = row_means(y[up], self.yb, self.dx, (parts.p[up] - p_hydro[up],))
+        sl = self.sl
+        parts.p[sl] = p_hydro[sl] + pp[row_of(y[sl], self.yb, self.dx, pp.size)]

@@ -190,9 +190,15 @@ class Inflow:
     treatment: str = F("piston", "'piston': the paper's melting piston, a wall column and two "
                        "dummy columns standing extra_rows above the water; 'buffer': the same "
                        "three columns as open inlet particles with prescribed velocity U_feed and "
-                       "hydrostatic pressure, no "
+                       "pressure (inflow.buffer_pressure), no "
                        "wall at the inlet, so no corner with the bed or the surface",
                        choices=("buffer", "piston"))
+    buffer_pressure: str = F("zero-gradient", "pressure of the inlet buffer (inflow.treatment = "
+                             "'buffer'): 'zero-gradient', hydrostatic plus the row-wise mean P' "
+                             "of the fluid within 2h downstream (from the step before); "
+                             "'hydrostatic', P' = 0 at the inlet (removes the inlet oscillation "
+                             "of d = 0.4 m at dt = 2e-3, README Known limitations)",
+                             choices=("zero-gradient", "hydrostatic"))
     melt_offset: float = F(0.2, "the wall column melts past x_in + melt_offset dx", "dx", lo=0.2,
                            hi=0.3)
     damping_length: float = F(0.0, "length of a sponge downstream of the inlet in which the "
