@@ -76,10 +76,13 @@ class Run:
             yield snap
 
 
-def run(case_or_path, out=None, overrides=None, quiet=False):
+def run(case_or_path, out=None, overrides=None, quiet=False, force=False, resume=False,
+        restart_from=None):
     """Run a case (a Case, or a case file with optional overrides) into the folder `out`
     (default results/<case name>); returns the finished (or interrupted, or failed) Run.
-    A folder holding another run raises sphflume.runner.OutputExists."""
+    A folder holding another run raises sphflume.runner.OutputExists unless force;
+    resume continues the run checkpointed in `out`; restart_from (a checkpoint.npz of
+    another run, same geometry) starts from that run's flow state."""
     from .runner import run as run_case
     case = case_or_path
     if isinstance(case_or_path, (str, Path)):
@@ -87,7 +90,8 @@ def run(case_or_path, out=None, overrides=None, quiet=False):
     elif overrides:
         raise ValueError("overrides go with a case file; a Case is already resolved "
                          "(use dataclasses.replace on it, or load_case(path, overrides))")
-    summary = run_case(case, out, quiet=quiet)
+    summary = run_case(case, out, quiet=quiet, force=force, resume=resume,
+                       restart=restart_from)
     return Run(summary["output_dir"])
 
 

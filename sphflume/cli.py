@@ -160,8 +160,10 @@ def _prepare_resume(args):
 
 
 def _run(case, args):
-    """`run` and `resume`: the run, its end message and its exit code."""
-    from .runner import OutputExists, RestartError, run
+    """`run` and `resume`: the run (through the Python interface), its end message and
+    its exit code."""
+    from .api import run
+    from .runner import OutputExists, RestartError
     if args.restart_from is not None:
         from pathlib import Path
         if not Path(args.restart_from).is_file():
@@ -170,7 +172,7 @@ def _run(case, args):
             return 2
     try:
         summary = run(case, args.out, quiet=args.quiet, resume=args.cmd == "resume",
-                      force=args.force, restart=args.restart_from)
+                      force=args.force, restart_from=args.restart_from).summary
     except (OutputExists, RestartError) as e:
         print(f"sphflume: bad input: {e}", file=sys.stderr)
         return 2
