@@ -213,9 +213,9 @@ def run(case, out_dir=None, quiet=False, progress=True, resume=False, force=Fals
              f"to t = {case.run.t_end:g} s into {out}/")
     for w in warnings_for(case):
         log.line(f"warning: {w}", echo=True)
+    progress = Progress(log, case.run.t_end, progress and not quiet)
     runner = Runner(case, out)
     runner.start(resume, restart)
-    progress = Progress(log, case.run.t_end, progress and not quiet)
     try:
         status, reason = runner.loop(progress)
     finally:

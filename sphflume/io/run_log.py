@@ -35,12 +35,13 @@ class Progress:
     LOG_EVERY seconds."""
 
     def __init__(self, log, t_end, show):
+        """Made before the simulation is built (building it compiles the first kernels)."""
         self.log, self.t_end, self.show = log, t_end, show
         self.bar, self.first, self.next_line = None, True, time.perf_counter() + LOG_EVERY
-
-    def started(self, sim):
         if not kernels_compiled():
             self.log.line("compiling kernels (first run only, about a minute)", echo=self.show)
+
+    def started(self, sim):
         self.t_wall0, self.t_sim0 = time.perf_counter(), sim.t
 
     def stepped(self, sim, dt):
