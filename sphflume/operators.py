@@ -203,22 +203,25 @@ def divergence(indptr, jj, rx, ry, fij, vol, L, vel):
     return G[:, 0] + G[:, 3]
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _velocity_gradient_sums(indptr, jj, rx, ry, fij, vol, vel, a, kind, fluid_only):
     """sum_b V_b (u_b - u_a) (x) grad W_ab as (du_x, du_y, dv_x, dv_y) sums, over all
     neighbours or, if fluid_only, over the FLUID / OUTFLOW / INLET ones."""
-    s = np.zeros(4)
+    s0 = 0.0
+    s1 = 0.0
+    s2 = 0.0
+    s3 = 0.0
     for k in range(indptr[a], indptr[a + 1]):
         b = jj[k]
         if fluid_only and not _flowing(kind[b]):
             continue
         cu = vol[b] * (vel[b, 0] - vel[a, 0]) * fij[k]
         cv = vol[b] * (vel[b, 1] - vel[a, 1]) * fij[k]
-        s[0] += cu * rx[k]
-        s[1] += cu * ry[k]
-        s[2] += cv * rx[k]
-        s[3] += cv * ry[k]
-    return s
+        s0 += cu * rx[k]
+        s1 += cu * ry[k]
+        s2 += cv * rx[k]
+        s3 += cv * ry[k]
+    return s0, s1, s2, s3
 
 
 @njit(cache=True, parallel=True)

@@ -72,7 +72,7 @@ def _fill(indptr, jj, r, fij, m, rho, h, role, pvalue, src, partner, off, aptr, 
             known = 0.0
             if rb == MIRRORED:
                 known = off[b]
-                b = partner[b]
+                b = np.uint32(partner[b])  # unsigned, as jj: no wrap-around test
                 rb = role[b]
             if rb == EXCLUDED or rb == MIRRORED:
                 continue

@@ -8,6 +8,8 @@ import numpy as np
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
+from .amg_cg import Hierarchy
+
 log = logging.getLogger(__name__)
 
 
@@ -25,8 +27,9 @@ class PPEError(RuntimeError):
 class PressureSolver:
     """One interface for the PPE solvers.
 
-    method "amg-cg": conjugate gradients preconditioned by a pyamg V-cycle (amg
-    "smoothed-aggregation" or "ruge-stuben"), warm-started from the last pressure. The
+    method "amg-cg": conjugate gradients preconditioned by an AMG V-cycle (hierarchy by
+    pyamg, amg "smoothed-aggregation" or "ruge-stuben"; the solve in numba on all
+    threads, see amg_cg), warm-started from the last pressure. The
     full set-up (strength, aggregation, prolongators, coarse operators) runs every
     `rebuild_every` steps, when the system size changes, or when the iterations grow
     past 1.5x (+2) those after the last set-up; in the steps between, the whole
@@ -44,7 +47,7 @@ class PressureSolver:
         self.amg = amg
         self.method, self.tol, self.maxiter, self.rebuild_every = method, tol, maxiter, rebuild_every
         self._ml = None
-        self._M = None
+        self._hierarchy = None
         self._A_build = None  # the matrix of the last full set-up (kept for a resume)
         self._n = -1
         self._age = 0
@@ -68,22 +71,17 @@ class PressureSolver:
         state = np.random.get_state()
         np.random.seed(20150101)
         try:
-            # coarse level by splu, not the default pinv: pinv takes a dense SVD of the
-            # coarsest level (up to 500 x 500, ~0.1 s) at the first solve after each build
             if self.amg == "ruge-stuben":
-                self._ml = pyamg.ruge_stuben_solver(A, max_coarse=500, coarse_solver="splu")
+                self._ml = pyamg.ruge_stuben_solver(A, max_coarse=500)
             else:
                 self._ml = pyamg.smoothed_aggregation_solver(A, symmetry="symmetric",
-                                                             max_coarse=500, coarse_solver="splu")
+                                                             max_coarse=500)
         finally:
             np.random.set_state(state)
-        from pyamg.amg_core.relaxation import gauss_seidel
-        self._gauss_seidel = gauss_seidel
         lv = self._ml.levels
         self._P = [sp.csr_matrix(lvl.P) for lvl in lv[:-1]]
         self._R = [sp.csr_matrix(lvl.R) for lvl in lv[:-1]]
-        self._set_operators(A)
-        self._M = spla.LinearOperator(A.shape, matvec=self._vcycle, dtype=float)
+        self._hierarchy = Hierarchy([sp.csr_matrix(lvl.A) for lvl in lv], self._P, self._R)
         self._n = A.shape[0]
         self._age = 0
         self.rebuilds += 1
@@ -92,41 +90,6 @@ class PressureSolver:
     def invalidate(self):
         """Forget the hierarchy (the unknowns were renumbered): the next solve sets up."""
         self._ml = None
-
-    def _set_operators(self, A):
-        """The level matrices of A through the prolongators (Galerkin R A P) and the
-        coarsest level's LU."""
-        self._A = [A]
-        for P, R in zip(self._P, self._R):
-            Ac = sp.csr_matrix(R @ (self._A[-1] @ P))
-            Ac.sort_indices()
-            self._A.append(Ac)
-        self._lu = spla.splu(self._A[-1].tocsc())
-
-    def _vcycle(self, b):
-        """One V-cycle, symmetric Gauss-Seidel before and after the coarse correction
-        (pyamg's default smoothing, driven here without its per-call checks)."""
-        gauss_seidel = self._gauss_seidel
-
-        def smooth(A, x, b):
-            n = A.shape[0]
-            gauss_seidel(A.indptr, A.indices, A.data, x, b, 0, n, 1)
-            gauss_seidel(A.indptr, A.indices, A.data, x, b, n - 1, -1, -1)
-
-        b = np.ravel(b)
-        bs, xs = [b], []
-        for A, R in zip(self._A[:-1], self._R):  # down
-            x = np.zeros_like(bs[-1])
-            smooth(A, x, bs[-1])
-            xs.append(x)
-            bs.append(R @ (bs[-1] - A @ x))
-        e = self._lu.solve(bs[-1])
-        for lvl in range(len(xs) - 1, -1, -1):  # up
-            x = xs[lvl]
-            x += self._P[lvl] @ e
-            smooth(self._A[lvl], x, bs[lvl])
-            e = x
-        return e
 
     def solve(self, A, b, x0=None, step=0):
         bnorm = np.linalg.norm(b)
@@ -148,20 +111,14 @@ class PressureSolver:
             else:
                 # the smoother always sees the current matrix; the coarse levels keep
                 # those of the last set-up (still a symmetric preconditioner)
-                self._A[0] = A
+                self._hierarchy.set_finest(A)
             self._age += 1
-            its = 0
-
-            def count(_):
-                nonlocal its
-                its += 1
-
             # warm start only when it helps: the dynamic pressure P' of a split solve
             # changes a lot from step to step (measured |b - A x0| = 2 |b|)
             if x0 is not None and np.linalg.norm(b - A @ x0) >= bnorm:
                 x0 = None
-            x, info = spla.cg(A, b, x0=x0, rtol=self.tol, atol=0.0, maxiter=self.maxiter,
-                              M=self._M, callback=count)
+            x = np.zeros_like(b) if x0 is None else np.array(x0, float)
+            its, _ = self._hierarchy.solve(b, x, self.tol, self.maxiter)
             if stale:
                 self._iters_at_build = max(its, 1)
         res = float(np.linalg.norm(b - A @ x) / bnorm)

@@ -4,6 +4,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+import scipy.sparse as sp
 
 from sphflume import case as C
 from sphflume.particles import FLUID
@@ -78,8 +79,9 @@ def test_kept_hierarchy_solves_the_next_system(make_cloud):
     s = PressureSolver("amg-cg", tol=1e-10, rebuild_every=20)
     s.solve(A1, b1)
     p = s.solve(A2, b2)
-    assert s.rebuilds == 1 and len(s._A) >= 2 and s._A[0] is A2
-    A1c = s._A[1]
+    H = s._hierarchy
+    assert s.rebuilds == 1 and len(H.A_dat) >= 2 and np.array_equal(H.A_dat[0], A2.data)
+    A1c = sp.csr_matrix((H.A_dat[1], H.A_ix[1], H.A_ip[1]))
     assert abs(A1c - s._R[0] @ (A1 @ s._P[0])).max() < 1e-12 * abs(A1c).max()
     p_direct = PressureSolver("direct").solve(A2, b2)
     assert np.abs(p - p_direct).max() < 1e-7 * np.abs(p_direct).max()
@@ -90,16 +92,16 @@ def test_kept_hierarchy_solves_the_next_system(make_cloud):
 
 @pytest.mark.parametrize("amg", ["smoothed-aggregation", "ruge-stuben"])
 def test_lean_v_cycle_is_pyamgs_preconditioner(amg):
-    """The solver drives the V-cycle itself (no per-call checks); it must be the same
-    operator as pyamg's own aspreconditioner."""
+    """The solver's own V-cycle (numba, one smoother block below 2 x 2048 rows) must be
+    the same operator as pyamg's aspreconditioner on the same hierarchy."""
     pyamg = pytest.importorskip("pyamg")
     A = pyamg.gallery.poisson((60, 60)).tocsr()
     b = np.random.default_rng(0).normal(size=A.shape[0])
     s = PressureSolver(amg=amg)
     s._build(A)
     ref = s._ml.aspreconditioner(cycle="V") @ b
-    assert len(s._A) >= 2
-    assert np.abs(s._vcycle(b) - ref).max() < 1e-12 * np.abs(ref).max()
+    assert len(s._hierarchy.A_dat) >= 2 and s._hierarchy.blocks[0] == 1
+    assert np.abs(s._hierarchy.precondition(b) - ref).max() < 1e-12 * np.abs(ref).max()
 
 
 def _density_kick(dt, alpha_dt=2e-3):

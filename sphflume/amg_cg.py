@@ -1,0 +1,232 @@
+"""Conjugate gradients preconditioned by an AMG V-cycle, in numba, on both cores.
+
+pyamg builds the hierarchy (smoothed aggregation: prolongators P, restrictions R, coarse
+operators R A P); the solve runs here. The smoother is a hybrid symmetric Gauss-Seidel
+(the parallel smoother of hypre's BoomerAMG): the rows are cut into contiguous blocks,
+Gauss-Seidel inside a block, Jacobi across blocks. The particles are kept in cell order,
+so a block is a stretch of the flume and few of its couplings leave it; it brings CG to
+the tolerance in about as many iterations as a serial sweep. The number of blocks and
+the partial sums of every dot product depend on the system size only, never on the
+thread count, so that a run gives the same bits on 1 or 2 threads.
+Indices are unsigned (no wrap-around test in numba's indexing).
+"""
+
+import numpy as np
+from numba import njit, prange, types
+from numba.typed import List
+
+ROWS_PER_BLOCK = 2048  # a block of the hybrid smoother: at least this many rows
+MAX_BLOCKS = 16
+CHUNKS = 64  # partial sums of a dot product
+
+
+@njit(cache=True, parallel=True)
+def matvec(ip, ix, dat, x, y):
+    """y = A x (CSR)."""
+    for i in prange(ip.shape[0] - 1):
+        s = 0.0
+        for k in range(ip[i], ip[i + 1]):
+            s += dat[k] * x[ix[k]]
+        y[i] = s
+
+
+@njit(cache=True, parallel=True)
+def residual(ip, ix, dat, x, b, r):
+    """r = b - A x."""
+    for i in prange(ip.shape[0] - 1):
+        s = b[i]
+        for k in range(ip[i], ip[i + 1]):
+            s -= dat[k] * x[ix[k]]
+        r[i] = s
+
+
+@njit(cache=True, parallel=True)
+def dot(a, b):
+    """a . b from CHUNKS fixed partial sums (the same bits on any thread count)."""
+    n = a.shape[0]
+    part = np.zeros(CHUNKS)
+    for c in prange(CHUNKS):
+        s = 0.0
+        for i in range(c * n // CHUNKS, (c + 1) * n // CHUNKS):
+            s += a[i] * b[i]
+        part[c] = s
+    total = 0.0
+    for c in range(CHUNKS):  # a plain loop: part.sum() would become a parallel reduction
+        total += part[c]
+    return total
+
+
+@njit(cache=True, inline="always")
+def _relax_row(ip, ix, dat, x, xo, b, i, lo, hi):
+    """Gauss-Seidel update of row i: unknowns of the block [lo, hi) at their newest
+    value, the others at the sweep's start (xo)."""
+    s = b[i]
+    d = 1.0
+    for k in range(ip[i], ip[i + 1]):
+        j = ix[k]
+        if j == i:
+            d = dat[k]
+        elif j >= lo and j < hi:
+            s -= dat[k] * x[j]
+        else:
+            s -= dat[k] * xo[j]
+    x[i] = s / d
+
+
+@njit(cache=True)
+def _sweep_block(ip, ix, dat, x, xo, b, lo, hi, forward):
+    """Gauss-Seidel over the rows [lo, hi) (unsigned bounds: compared with the column
+    indices without conversion), forward or backward."""
+    if forward:
+        for i in range(lo, hi):
+            _relax_row(ip, ix, dat, x, xo, b, i, lo, hi)
+    else:
+        one = np.uint64(1)
+        for t in range(hi - lo):
+            _relax_row(ip, ix, dat, x, xo, b, hi - one - t, lo, hi)
+
+
+@njit(cache=True, parallel=True)
+def hybrid_sweep(ip, ix, dat, x, xo, b, nblocks, forward):
+    """One hybrid Gauss-Seidel sweep (forward or backward in every block); xo is
+    overwritten with x at the sweep's start."""
+    n = x.shape[0]
+    xo[:] = x
+    for c in prange(nblocks):
+        _sweep_block(ip, ix, dat, x, xo, b, np.uint64(c * n // nblocks),
+                     np.uint64((c + 1) * n // nblocks), forward)
+
+
+@njit(cache=True)
+def _smooth(ip, ix, dat, x, xo, b, nblocks):
+    """Symmetric smoothing: a forward, then a backward sweep."""
+    hybrid_sweep(ip, ix, dat, x, xo, b, nblocks, True)
+    hybrid_sweep(ip, ix, dat, x, xo, b, nblocks, False)
+
+
+@njit(cache=True, parallel=True)
+def _dense_solve(inv, b, x):
+    for i in prange(b.shape[0]):
+        s = 0.0
+        for j in range(b.shape[0]):
+            s += inv[i, j] * b[j]
+        x[i] = s
+
+
+@njit(cache=True)
+def vcycle(A_ip, A_ix, A_dat, P_ip, P_ix, P_dat, R_ip, R_ix, R_dat, blocks, coarse_inv,
+           xs, bs, rs, xos, r, z):
+    """z = M r: one V-cycle, symmetric smoothing before and after the coarse correction,
+    the coarsest level solved exactly."""
+    nl = len(A_ip)
+    bs[0][:] = r
+    for lv in range(nl - 1):  # down
+        x = xs[lv]
+        x[:] = 0.0
+        _smooth(A_ip[lv], A_ix[lv], A_dat[lv], x, xos[lv], bs[lv], blocks[lv])
+        residual(A_ip[lv], A_ix[lv], A_dat[lv], x, bs[lv], rs[lv])
+        matvec(R_ip[lv], R_ix[lv], R_dat[lv], rs[lv], bs[lv + 1])
+    _dense_solve(coarse_inv, bs[nl - 1], xs[nl - 1])
+    for lv in range(nl - 2, -1, -1):  # up
+        x = xs[lv]
+        matvec(P_ip[lv], P_ix[lv], P_dat[lv], xs[lv + 1], rs[lv])
+        x += rs[lv]
+        _smooth(A_ip[lv], A_ix[lv], A_dat[lv], x, xos[lv], bs[lv], blocks[lv])
+    z[:] = xs[0]
+
+
+@njit(cache=True)
+def pcg(A_ip, A_ix, A_dat, P_ip, P_ix, P_dat, R_ip, R_ix, R_dat, blocks, coarse_inv,
+        xs, bs, rs, xos, b, x, tol, maxiter):
+    """Preconditioned conjugate gradients from x to |b - A x| <= tol |b|; x is updated.
+    Returns (iterations, |b - A x| / |b|)."""
+    ip, ix, dat = A_ip[0], A_ix[0], A_dat[0]
+    n = b.shape[0]
+    r = np.empty(n)
+    z = np.empty(n)
+    q = np.empty(n)
+    residual(ip, ix, dat, x, b, r)
+    bnorm = np.sqrt(dot(b, b))
+    rnorm = np.sqrt(dot(r, r))
+    its = 0
+    if rnorm <= tol * bnorm:
+        return its, rnorm / bnorm
+    vcycle(A_ip, A_ix, A_dat, P_ip, P_ix, P_dat, R_ip, R_ix, R_dat, blocks, coarse_inv,
+           xs, bs, rs, xos, r, z)
+    p = z.copy()
+    rz = dot(r, z)
+    while its < maxiter:
+        matvec(ip, ix, dat, p, q)
+        alpha = rz / dot(p, q)
+        x += alpha * p
+        r -= alpha * q
+        its += 1
+        rnorm = np.sqrt(dot(r, r))
+        if rnorm <= tol * bnorm:
+            break
+        vcycle(A_ip, A_ix, A_dat, P_ip, P_ix, P_dat, R_ip, R_ix, R_dat, blocks, coarse_inv,
+               xs, bs, rs, xos, r, z)
+        rz_new = dot(r, z)
+        p *= rz_new / rz
+        p += z
+        rz = rz_new
+    return its, rnorm / bnorm
+
+
+def n_blocks(n):
+    """Blocks of the hybrid smoother for n rows: a function of n alone."""
+    return max(1, min(MAX_BLOCKS, n // ROWS_PER_BLOCK))
+
+
+def _csr(M):
+    return (np.ascontiguousarray(M.indptr, np.uint64), np.ascontiguousarray(M.indices, np.uint32),
+            np.ascontiguousarray(M.data, np.float64))
+
+
+def _csr_lists():
+    """Typed lists (empty lists too, for a one-level hierarchy) of CSR arrays."""
+    return (List.empty_list(types.uint64[::1]), List.empty_list(types.uint32[::1]),
+            List.empty_list(types.float64[::1]))
+
+
+class Hierarchy:
+    """The level operators of a pyamg hierarchy in the form pcg() reads, with the
+    finest level's matrix replaceable between set-ups."""
+
+    def __init__(self, levels, P, R):
+        """levels: the level matrices A_0 (finest) .. A_L (coarsest, solved densely);
+        P, R: the prolongators and restrictions between them (scipy CSR)."""
+        self.A_ip, self.A_ix, self.A_dat = _csr_lists()
+        self.P_ip, self.P_ix, self.P_dat = _csr_lists()
+        self.R_ip, self.R_ix, self.R_dat = _csr_lists()
+        for lists, matrices in (((self.A_ip, self.A_ix, self.A_dat), levels),
+                                ((self.P_ip, self.P_ix, self.P_dat), P),
+                                ((self.R_ip, self.R_ix, self.R_dat), R)):
+            for M in matrices:
+                for lst, arr in zip(lists, _csr(M)):
+                    lst.append(arr)
+        self.blocks = np.array([n_blocks(A.shape[0]) for A in levels], np.int64)
+        self.coarse_inv = np.linalg.inv(levels[-1].toarray())
+        self.xs, self.bs, self.rs, self.xos = List(), List(), List(), List()
+        for A in levels:
+            for lst in (self.xs, self.bs, self.rs, self.xos):
+                lst.append(np.zeros(A.shape[0]))
+
+    def set_finest(self, A):
+        """The current matrix on the finest level (the coarse ones stay those of the set-up)."""
+        ip, ix, dat = _csr(A)
+        self.A_ip[0], self.A_ix[0], self.A_dat[0] = ip, ix, dat
+
+    def precondition(self, r):
+        """z = M r, one V-cycle."""
+        z = np.empty_like(r)
+        vcycle(self.A_ip, self.A_ix, self.A_dat, self.P_ip, self.P_ix, self.P_dat, self.R_ip,
+               self.R_ix, self.R_dat, self.blocks, self.coarse_inv, self.xs, self.bs, self.rs,
+               self.xos, np.ascontiguousarray(r, float), z)
+        return z
+
+    def solve(self, b, x, tol, maxiter):
+        """CG on the finest level's matrix from x (updated in place); (iterations, residual)."""
+        return pcg(self.A_ip, self.A_ix, self.A_dat, self.P_ip, self.P_ix, self.P_dat,
+                   self.R_ip, self.R_ix, self.R_dat, self.blocks, self.coarse_inv,
+                   self.xs, self.bs, self.rs, self.xos, b, x, tol, maxiter)

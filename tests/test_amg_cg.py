@@ -1,0 +1,55 @@
+"""The numba AMG-CG: its smoother against pyamg's Gauss-Seidel, its blocks' effect on
+convergence, and the same bits on any thread count."""
+
+import numba
+import numpy as np
+import pyamg
+import pytest
+from pyamg.amg_core.relaxation import gauss_seidel
+
+from sphflume import amg_cg
+from sphflume.ppe_solver import PressureSolver
+
+
+def _poisson(nx, ny):
+    A = pyamg.gallery.poisson((nx, ny)).tocsr()
+    return A, np.random.default_rng(3).normal(size=A.shape[0])
+
+
+@pytest.mark.parametrize("forward", [True, False])
+def test_one_block_sweep_is_gauss_seidel(forward):
+    A, b = _poisson(30, 20)
+    n = A.shape[0]
+    ip, ix, dat = amg_cg._csr(A)
+    x = np.linspace(0, 1, n)
+    ref = x.copy()
+    gauss_seidel(A.indptr, A.indices, A.data, ref, b, *((0, n, 1) if forward else (n - 1, -1, -1)))
+    amg_cg.hybrid_sweep(ip, ix, dat, x, np.empty(n), b, 1, forward)
+    assert np.abs(x - ref).max() < 1e-13 * np.abs(ref).max()
+
+
+def test_blocks_keep_the_iterations_and_the_solution():
+    """40,000 unknowns in 16 blocks: CG reaches 1e-8 in at most 2 iterations more than
+    with one block (plain symmetric Gauss-Seidel), and solves the system."""
+    A, b = _poisson(200, 200)
+    its = {}
+    for rows in (10 ** 9, amg_cg.ROWS_PER_BLOCK):
+        s = PressureSolver(tol=1e-8)
+        s._build(A)
+        s._hierarchy.blocks[0] = amg_cg.n_blocks(A.shape[0]) if rows < 10 ** 9 else 1
+        x = np.zeros_like(b)
+        its[rows], res = s._hierarchy.solve(b, x, 1e-8, 200)
+        assert np.linalg.norm(b - A @ x) <= 1.001e-8 * np.linalg.norm(b)
+    assert amg_cg.n_blocks(A.shape[0]) == 16
+    assert its[amg_cg.ROWS_PER_BLOCK] <= its[10 ** 9] + 2
+
+
+def test_same_bits_on_one_and_two_threads():
+    A, b = _poisson(150, 100)
+    out = []
+    for threads in (1, min(2, numba.config.NUMBA_NUM_THREADS)):
+        numba.set_num_threads(threads)
+        s = PressureSolver(tol=1e-10)
+        out.append(s.solve(A, b))
+    numba.set_num_threads(numba.config.NUMBA_NUM_THREADS)
+    assert np.array_equal(out[0], out[1])
