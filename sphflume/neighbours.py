@@ -29,18 +29,23 @@ class Neighbours:
 
 @njit(cache=True)
 def _cells(x, y, cell, xmin, ymin, nx, ny):
+    """Cell of every particle, and the particles sorted by cell (a stable counting
+    sort, O(N)): order[start[c]:start[c+1]] are cell c's."""
     n = x.shape[0]
     cid = np.empty(n, np.int64)
+    start = np.zeros(nx * ny + 1, np.uint64)
     for i in range(n):
         cx = min(max(int((x[i] - xmin) / cell), 0), nx - 1)
         cy = min(max(int((y[i] - ymin) / cell), 0), ny - 1)
         cid[i] = cx + nx * cy
-    order = np.argsort(cid, kind="mergesort")
-    start = np.full(nx * ny + 1, 0, np.int64)
-    for i in range(n):
-        start[cid[i] + 1] += 1
+        start[cid[i] + 1] += np.uint64(1)
     for c in range(nx * ny):
         start[c + 1] += start[c]
+    fill = start[:-1].copy()
+    order = np.empty(n, np.uint32)
+    for i in range(n):
+        order[fill[cid[i]]] = i
+        fill[cid[i]] += np.uint64(1)
     return cid, order, start
 
 
@@ -88,7 +93,6 @@ def find_neighbours(pos, h):
     nx = max(int((x.max() - xmin) / cell) + 1, 1)
     ny = max(int((y.max() - ymin) / cell) + 1, 1)
     cid, order, start = _cells(x, y, cell, xmin, ymin, nx, ny)
-    order, start = order.astype(np.uint32), start.astype(np.uint64)
     r2max = cell * cell
     e0, e1 = np.empty(0, np.uint32), np.empty(0)
     cnt = _pairs(x, y, cid, order, start, nx, ny, r2max, h, False, np.zeros(1, np.uint64),
