@@ -17,27 +17,48 @@ from numba.typed import List
 
 ROWS_PER_BLOCK = 2048  # a block of the hybrid smoother: at least this many rows
 MAX_BLOCKS = 16
-CHUNKS = 64  # partial sums of a dot product
+CHUNKS = 64  # partial sums of a dot product, row chunks of a product
+PARALLEL_ROWS = 8192  # smaller levels run in one thread
 
 
-@njit(cache=True, parallel=True)
-def matvec(ip, ix, dat, x, y):
-    """y = A x (CSR)."""
-    for i in prange(ip.shape[0] - 1):
+@njit(cache=True, inline="always")
+def _rows(ip, ix, dat, x, b, y, subtract, lo, hi):
+    """y_i = (A x)_i, or b_i - (A x)_i, for the rows [lo, hi)."""
+    for i in range(lo, hi):
         s = 0.0
         for k in range(ip[i], ip[i + 1]):
             s += dat[k] * x[ix[k]]
-        y[i] = s
+        y[i] = b[i] - s if subtract else s
 
 
 @njit(cache=True, parallel=True)
+def _rows_parallel(ip, ix, dat, x, b, y, subtract):
+    n = ip.shape[0] - 1
+    for c in prange(CHUNKS):
+        _rows(ip, ix, dat, x, b, y, subtract, c * n // CHUNKS, (c + 1) * n // CHUNKS)
+
+
+@njit(cache=True)
+def _product(ip, ix, dat, x, b, y, subtract):
+    """A x or b - A x into y: on all threads for a large level, in this thread for a small
+    one (a parallel region costs more than a coarse level's work); the same bits."""
+    n = ip.shape[0] - 1
+    if n >= PARALLEL_ROWS:
+        _rows_parallel(ip, ix, dat, x, b, y, subtract)
+    else:
+        _rows(ip, ix, dat, x, b, y, subtract, 0, n)
+
+
+@njit(cache=True)
+def matvec(ip, ix, dat, x, y):
+    """y = A x (CSR)."""
+    _product(ip, ix, dat, x, y, y, False)
+
+
+@njit(cache=True)
 def residual(ip, ix, dat, x, b, r):
     """r = b - A x."""
-    for i in prange(ip.shape[0] - 1):
-        s = b[i]
-        for k in range(ip[i], ip[i + 1]):
-            s -= dat[k] * x[ix[k]]
-        r[i] = s
+    _product(ip, ix, dat, x, b, r, True)
 
 
 @njit(cache=True, parallel=True)
@@ -87,14 +108,24 @@ def _sweep_block(ip, ix, dat, x, xo, b, lo, hi, forward):
 
 
 @njit(cache=True, parallel=True)
-def hybrid_sweep(ip, ix, dat, x, xo, b, nblocks, forward):
-    """One hybrid Gauss-Seidel sweep (forward or backward in every block); xo is
-    overwritten with x at the sweep's start."""
+def _sweep_parallel(ip, ix, dat, x, xo, b, nblocks, forward):
     n = x.shape[0]
-    xo[:] = x
     for c in prange(nblocks):
         _sweep_block(ip, ix, dat, x, xo, b, np.uint64(c * n // nblocks),
                      np.uint64((c + 1) * n // nblocks), forward)
+
+
+@njit(cache=True)
+def hybrid_sweep(ip, ix, dat, x, xo, b, nblocks, forward):
+    """One hybrid Gauss-Seidel sweep (forward or backward in every block); xo is
+    overwritten with x at the sweep's start. Blocks run on all threads when there
+    are several (their result does not depend on the order they run in)."""
+    n = x.shape[0]
+    xo[:] = x
+    if nblocks > 1:
+        _sweep_parallel(ip, ix, dat, x, xo, b, nblocks, forward)
+    else:
+        _sweep_block(ip, ix, dat, x, xo, b, np.uint64(0), np.uint64(n), forward)
 
 
 @njit(cache=True)
@@ -104,9 +135,9 @@ def _smooth(ip, ix, dat, x, xo, b, nblocks):
     hybrid_sweep(ip, ix, dat, x, xo, b, nblocks, False)
 
 
-@njit(cache=True, parallel=True)
+@njit(cache=True)
 def _dense_solve(inv, b, x):
-    for i in prange(b.shape[0]):
+    for i in range(b.shape[0]):
         s = 0.0
         for j in range(b.shape[0]):
             s += inv[i, j] * b[j]

@@ -59,8 +59,10 @@ def _pairs(x, y, cid, order, start, nx, ny, r2max, h, fill, indptr, jj, rx, ry, 
         cx = cid[a] % nx
         cy = cid[a] // nx
         k = indptr[a] if fill else np.uint64(0)
-        for oy in range(max(cy - 1, 0), min(cy + 2, ny)):
-            for ox in range(max(cx - 1, 0), min(cx + 2, nx)):
+        # x-major, as the particles are kept in memory (Simulation.reorder): the
+        # neighbours then come in nearly ascending index order
+        for ox in range(max(cx - 1, 0), min(cx + 2, nx)):
+            for oy in range(max(cy - 1, 0), min(cy + 2, ny)):
                 c = ox + nx * oy
                 for s in range(start[c], start[c + 1]):
                     b = order[s]
