@@ -96,7 +96,10 @@ class Projection:
         src = self.source(parts, f, ustar, dt)
         A, b = assemble(f.nb, self.m, self.gradient.ppe_density(f.rho), self.h, role,
                         pval - ph, src, parts.partner, off)
-        p = self.solver.solve(A, b, x0=parts.p - ph, step=step)
+        # warm start: the last P' where it is unknown, the known values (b) elsewhere; a
+        # dummy's last P carries its hydrostatic increment, and left in, it made the
+        # start worse than zero
+        p = self.solver.solve(A, b, x0=np.where(role == UNKNOWN, parts.p - ph, b), step=step)
         # dummies: P' of their wall partner (P_h carries the hydrostatic increment)
         p = op.boundary_pressure(p, f.kind, parts.partner, parts.pos, self.rho0, self.gx,
                                  split.gy_solved())
