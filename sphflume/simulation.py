@@ -14,6 +14,7 @@ from .neighbourhood import neighbourhood
 from .particles import FLUID, MIRROR, OUTFLOW, PARKED
 from .ppe_solver import PressureSolver
 from .projection import Projection
+from .reductions import max_speed_change, non_finite
 
 
 class SimulationError(RuntimeError):
@@ -61,8 +62,7 @@ class Simulation:
         # 5. positions eq. (10), XSPH, shifting
         newpos = self.advection(P, f, unew, dt)
         self.inflow.damp(P, unew, dt)
-        a = (unew[f.fluid] - P.vel[f.fluid]) / dt
-        self.acc_max = float(np.sqrt((a ** 2).sum(1)).max()) if a.size else 0.0
+        self.acc_max = max_speed_change(unew, P.vel, P.kind, FLUID) / dt
         P.vel, P.pos = unew, newpos
         bed.keep_out(P)
         # 6. boundaries: feed, drain, and the particles that escaped
@@ -79,9 +79,9 @@ class Simulation:
         num = self.case.numerics
         if num.dt != "auto":
             return num.dt
-        v = self.parts.vel[self.parts.kind == FLUID]
-        umax = max(float(np.sqrt((v ** 2).sum(1)).max()) if v.size else 0.0,
-                   self.case.flow.feed_velocity, 1e-6)
+        P = self.parts
+        umax = max(max_speed_change(P.vel, None, P.kind, FLUID), self.case.flow.feed_velocity,
+                   1e-6)
         nu_t = self.turbulence.nu_t
         nu = self.case.fluid.nu + (float(nu_t.max()) if nu_t.size else 0.0)
         dt = min(num.cfl * self.h / umax,
@@ -160,7 +160,7 @@ class Simulation:
         """Every step: NaN/inf in the state, and the particle accounting (created by the
         inflow, deleted at the outflow, lost, in the domain) must balance exactly."""
         P = self.parts
-        bad = ~np.isfinite(P.pos).all(1) | ~np.isfinite(P.vel).all(1) | ~np.isfinite(P.p)
+        bad = non_finite(P.pos, P.vel, P.p)
         if bad.any():
             self._fatal("NaN/inf in the particle state", bad)
         acc = self.accounting()

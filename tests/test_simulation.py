@@ -34,7 +34,7 @@ def test_reorder_keeps_every_particle_and_brings_neighbours_together():
 
     def spread():
         nb = find_neighbours(P.pos, c.h)
-        a = np.repeat(np.arange(P.n), np.diff(nb.indptr))
+        a = np.repeat(np.arange(P.n), np.diff(nb.indptr).astype(np.int64))
         flow = (a >= nb0) & (nb.j >= nb0)  # pairs within the flow
         return float(np.mean(np.abs(a - nb.j)[flow]))
 
