@@ -113,26 +113,24 @@ def find_neighbours(pos, h):
 
 
 @njit(cache=True, parallel=True)
-def _refresh(x, y, h, indptr, jj, rx, ry, rr, wij, fij):
+def _density_at(x, y, h, m, indptr, jj):
     n = x.shape[0]
+    rho = np.empty(n)
+    w0 = w(0.0, h)
     for a in prange(n):
+        s = w0
         for k in range(indptr[a], indptr[a + 1]):
             b = jj[k]
             dx = x[a] - x[b]
             dy = y[a] - y[b]
-            r = np.sqrt(dx * dx + dy * dy)
-            rx[k] = dx
-            ry[k] = dy
-            rr[k] = r
-            wij[k] = w(r, h)
-            fij[k] = dw(r, h) / r if r > 0.0 else 0.0
+            s += w(np.sqrt(dx * dx + dy * dy), h)
+        rho[a] = m * s
+    return rho
 
 
-def at_positions(nb, pos, h):
-    """The same pairs with distances and kernel values recomputed at new positions
-    (pairs that moved apart beyond 2h get W = 0; used for rho* at r*)."""
-    out = Neighbours(nb.indptr, nb.j, np.empty_like(nb.rx), np.empty_like(nb.ry),
-                     np.empty_like(nb.r), np.empty_like(nb.wij), np.empty_like(nb.fij))
-    _refresh(np.ascontiguousarray(pos[:, 0]), np.ascontiguousarray(pos[:, 1]), h,
-             out.indptr, out.j, out.rx, out.ry, out.r, out.wij, out.fij)
-    return out
+def density_at(nb, pos, h, m):
+    """Summation density eq. (14) over the same pairs at other positions (pairs that
+    moved apart beyond 2h add W = 0; used for rho* at r*), the kernel evaluated on the
+    fly: nothing per pair is stored."""
+    return _density_at(np.ascontiguousarray(pos[:, 0]), np.ascontiguousarray(pos[:, 1]), h, m,
+                       nb.indptr, nb.j)

@@ -5,7 +5,7 @@ import numpy as np
 
 from . import operators as op
 from .free_surface import near_surface
-from .neighbours import at_positions
+from .neighbours import density_at
 from .particles import INLET, OUTFLOW
 from .ppe import DIRICHLET, EXCLUDED, UNKNOWN, assemble
 
@@ -20,8 +20,8 @@ class DensitySource:
 
     def __call__(self, parts, f, ustar, dt):
         moving = (f.fluid | f.ghost)[:, None]
-        nbs = at_positions(f.nb, parts.pos + dt * np.where(moving, ustar, parts.vel), self.h)
-        rho_star = op.summation_density(nbs.indptr, nbs.wij, self.m, self.h)
+        rho_star = density_at(f.nb, parts.pos + dt * np.where(moving, ustar, parts.vel), self.h,
+                              self.m)
         return (self.rho0 - rho_star) / (self.rho0 * dt * dt)
 
 

@@ -2,7 +2,7 @@ import numpy as np
 import pytest
 
 from sphflume import operators as op
-from sphflume.neighbours import find_neighbours
+from sphflume.neighbours import density_at, find_neighbours
 from sphflume.particles import FLUID, WALL
 from sphflume.ppe import DIRICHLET, UNKNOWN, assemble
 
@@ -28,6 +28,22 @@ def test_summation_density_of_a_lattice(make_cloud):
     # eq. (14) on a square lattice with h = 1.2 dx: within 0.05% of rho0
     assert np.abs(c.rho[c.inner] / c.rho0 - 1).max() < 5e-4
     assert np.abs(c.divr[c.inner] - 2).max() < 0.02
+
+
+def test_density_at_moved_positions(make_cloud):
+    """rho* over the step's pairs at r*: the summation density at r_t itself, and at
+    moved positions that of a fresh search wherever no new pair formed."""
+    c = make_cloud(jitter=0.1, seed=4)
+    assert np.array_equal(density_at(c.nb, c.pos, c.h, c.m), c.rho)
+    moved = c.pos + np.random.default_rng(5).normal(0, 0.05 * c.dx, c.pos.shape)
+    fresh = find_neighbours(moved, c.h)
+    rho = op.summation_density(fresh.indptr, fresh.wij, c.m, c.h)
+    def pairs(nb, a):
+        return set(nb.j[nb.indptr[a]:nb.indptr[a + 1]].tolist())
+
+    same = np.array([pairs(fresh, a) <= pairs(c.nb, a) for a in range(len(c.pos))])
+    assert same.sum() > 0.5 * same.size
+    assert np.abs(density_at(c.nb, moved, c.h, c.m)[same] / rho[same] - 1).max() < 1e-12
 
 
 @pytest.mark.parametrize("jitter", [0.0, 0.1])
