@@ -63,6 +63,8 @@ def neighbourhood(parts, bed, free_surface, h, m, rho0):
     dry[parts.partner >= 0] |= dry[parts.partner[parts.partner >= 0]]
     if dry.any():
         vol = np.where(dry, 0.0, vol)
-        _, L, normal = op.geometry(*args, nb.fij, vol)
+        # only the particles beside a dry one see other volumes
+        beside = op.any_neighbour(nb.indptr, nb.j, dry)
+        op.geometry_update(*args, nb.fij, vol, beside, divr.copy(), L, normal)
     return StepFields(nb=nb, kind=kind, rho=rho, vol=vol, divr=divr, L=L, normal=normal,
                       solved=solved, surface=surf, dry=dry)

@@ -20,7 +20,6 @@ def _flowing(k):
     return k == FLUID or k == OUTFLOW or k == INLET or k == MIRROR
 
 
-@njit(cache=True, parallel=True)
 def geometry(indptr, jj, rx, ry, fij, vol):
     """Position divergence div r (= 2 inside a 2D fluid, Lee et al. 2008), the
     first-order kernel-gradient correction L = M^-1 with
@@ -28,10 +27,19 @@ def geometry(indptr, jj, rx, ry, fij, vol):
     2x2 matrices, and the unit outward normal -grad C / |grad C| (0 if grad C = 0).
     The volumes must be those the corrected operators use, or L M != I."""
     n = indptr.shape[0] - 1
-    divr = np.empty(n)
-    L = np.empty((n, 4))
-    nrm = np.zeros((n, 2))
+    divr, L, nrm = np.empty(n), np.empty((n, 4)), np.empty((n, 2))
+    geometry_update(indptr, jj, rx, ry, fij, vol, np.ones(n, np.bool_), divr, L, nrm)
+    return divr, L, nrm
+
+
+@njit(cache=True, parallel=True)
+def geometry_update(indptr, jj, rx, ry, fij, vol, rows, divr, L, nrm):
+    """geometry() in place, at the particles where `rows` is True (those whose
+    neighbours' volumes changed)."""
+    n = indptr.shape[0] - 1
     for a in prange(n):
+        if not rows[a]:
+            continue
         m00 = 0.0
         m01 = 0.0
         m11 = 0.0
@@ -46,9 +54,8 @@ def geometry(indptr, jj, rx, ry, fij, vol):
             m11 -= v * ry[k] * ry[k]
         divr[a] = m00 + m11
         gc = np.sqrt(cx * cx + cy * cy)
-        if gc > 1e-12:
-            nrm[a, 0] = -cx / gc
-            nrm[a, 1] = -cy / gc
+        nrm[a, 0] = -cx / gc if gc > 1e-12 else 0.0
+        nrm[a, 1] = -cy / gc if gc > 1e-12 else 0.0
         det = m00 * m11 - m01 * m01
         # a sparse kernel (a particle sticking out of the surface) gives an ill-conditioned
         # M whose inverse amplifies noise: fall back to no correction (a flat surface has
@@ -63,7 +70,6 @@ def geometry(indptr, jj, rx, ry, fij, vol):
             L[a, 1] = 0.0
             L[a, 2] = 0.0
             L[a, 3] = 1.0
-    return divr, L, nrm
 
 
 @njit(cache=True, parallel=True)
