@@ -210,8 +210,12 @@ def n_blocks(n):
 
 
 def _csr(M):
-    return (np.ascontiguousarray(M.indptr, np.uint64), np.ascontiguousarray(M.indices, np.uint32),
-            np.ascontiguousarray(M.data, np.float64))
+    """(indptr, indices, data) of a scipy CSR matrix as pcg() reads them; its int32
+    column indices are viewed as unsigned, not copied (they are >= 0)."""
+    ix = M.indices
+    ix = ix.view(np.uint32) if ix.dtype == np.int32 and ix.flags.c_contiguous else \
+        np.ascontiguousarray(ix, np.uint32)
+    return (np.ascontiguousarray(M.indptr, np.uint64), ix, np.ascontiguousarray(M.data, np.float64))
 
 
 def _csr_lists():
@@ -247,6 +251,12 @@ class Hierarchy:
         """The current matrix on the finest level (the coarse ones stay those of the set-up)."""
         ip, ix, dat = _csr(A)
         self.A_ip[0], self.A_ix[0], self.A_dat[0] = ip, ix, dat
+
+    def residual_norm(self, b, x):
+        """|b - A x| on the finest level, on all threads."""
+        r = np.empty_like(b)
+        residual(self.A_ip[0], self.A_ix[0], self.A_dat[0], x, b, r)
+        return float(np.sqrt(dot(r, r)))
 
     def precondition(self, r):
         """z = M r, one V-cycle."""

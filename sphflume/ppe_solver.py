@@ -115,13 +115,16 @@ class PressureSolver:
             self._age += 1
             # warm start only when it helps: the dynamic pressure P' of a split solve
             # changes a lot from step to step (measured |b - A x0| = 2 |b|)
-            if x0 is not None and np.linalg.norm(b - A @ x0) >= bnorm:
+            H = self._hierarchy
+            if x0 is not None and H.residual_norm(b, x0) >= bnorm:
                 x0 = None
             x = np.zeros_like(b) if x0 is None else np.array(x0, float)
-            its, _ = self._hierarchy.solve(b, x, self.tol, self.maxiter)
+            its, _ = H.solve(b, x, self.tol, self.maxiter)
             if stale:
                 self._iters_at_build = max(its, 1)
-        res = float(np.linalg.norm(b - A @ x) / bnorm)
+        # the true residual, not CG's recursive one
+        res = (H.residual_norm(b, x) if self.method != "direct"
+               else float(np.linalg.norm(b - A @ x))) / bnorm
         self.last_iterations, self.last_residual = its, res
         self.total_iterations += its
         self.solves += 1
