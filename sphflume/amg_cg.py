@@ -61,6 +61,16 @@ def residual(ip, ix, dat, x, b, r):
     _product(ip, ix, dat, x, b, r, True)
 
 
+@njit(cache=True)
+def _sum_parts(part):
+    """The partial sums in order (in a parallel function, part.sum() would become a
+    reduction whose order depends on the threads)."""
+    total = 0.0
+    for c in range(part.shape[0]):
+        total += part[c]
+    return total
+
+
 @njit(cache=True, parallel=True)
 def dot(a, b):
     """a . b from CHUNKS fixed partial sums (the same bits on any thread count)."""
@@ -71,10 +81,29 @@ def dot(a, b):
         for i in range(c * n // CHUNKS, (c + 1) * n // CHUNKS):
             s += a[i] * b[i]
         part[c] = s
-    total = 0.0
-    for c in range(CHUNKS):  # a plain loop: part.sum() would become a parallel reduction
-        total += part[c]
-    return total
+    return _sum_parts(part)
+
+
+@njit(cache=True, parallel=True)
+def _step(x, r, p, q, alpha):
+    """x += alpha p, r -= alpha q in one pass; returns r . r (fixed partial sums)."""
+    n = x.shape[0]
+    part = np.zeros(CHUNKS)
+    for c in prange(CHUNKS):
+        s = 0.0
+        for i in range(c * n // CHUNKS, (c + 1) * n // CHUNKS):
+            x[i] += alpha * p[i]
+            r[i] -= alpha * q[i]
+            s += r[i] * r[i]
+        part[c] = s
+    return _sum_parts(part)
+
+
+@njit(cache=True, parallel=True)
+def _direction(p, z, beta):
+    """p = z + beta p."""
+    for i in prange(p.shape[0]):
+        p[i] = z[i] + beta * p[i]
 
 
 @njit(cache=True, inline="always")
@@ -189,17 +218,14 @@ def pcg(A_ip, A_ix, A_dat, P_ip, P_ix, P_dat, R_ip, R_ix, R_dat, blocks, coarse_
     while its < maxiter:
         matvec(ip, ix, dat, p, q)
         alpha = rz / dot(p, q)
-        x += alpha * p
-        r -= alpha * q
+        rnorm = np.sqrt(_step(x, r, p, q, alpha))
         its += 1
-        rnorm = np.sqrt(dot(r, r))
         if rnorm <= tol * bnorm:
             break
         vcycle(A_ip, A_ix, A_dat, P_ip, P_ix, P_dat, R_ip, R_ix, R_dat, blocks, coarse_inv,
                xs, bs, rs, xos, r, z)
         rz_new = dot(r, z)
-        p *= rz_new / rz
-        p += z
+        _direction(p, z, rz_new / rz)
         rz = rz_new
     return its, rnorm / bnorm
 
