@@ -5,9 +5,9 @@ operators R A P); the solve runs here. The smoother is a hybrid symmetric Gauss-
 (the parallel smoother of hypre's BoomerAMG): the rows are cut into contiguous blocks,
 Gauss-Seidel inside a block, Jacobi across blocks. The particles are kept in cell order,
 so a block is a stretch of the flume and few of its couplings leave it; it brings CG to
-the tolerance in about as many iterations as a serial sweep. The number of blocks and
-the partial sums of every dot product depend on the system size only, never on the
-thread count, so that a run gives the same bits on 1 or 2 threads.
+the tolerance in about as many iterations as a serial sweep. The blocks (cut at equal
+non-zeros) and the partial sums of every dot product depend on the matrix only, never
+on the thread count, so that a run gives the same bits on 1 or 2 threads.
 Indices are unsigned (no wrap-around test in numba's indexing).
 """
 
@@ -31,11 +31,24 @@ def _rows(ip, ix, dat, x, b, y, subtract, lo, hi):
         y[i] = b[i] - s if subtract else s
 
 
+@njit(cache=True)
+def _balanced(ip, parts):
+    """Row bounds of `parts` contiguous pieces with about equal non-zeros: the identity
+    rows (free surface, dummies) cost almost nothing, so equal row counts would leave
+    one thread idle."""
+    nnz = ip[ip.shape[0] - 1]
+    bounds = np.empty(parts + 1, np.uint64)
+    for c in range(parts + 1):
+        bounds[c] = np.searchsorted(ip, np.uint64(c) * nnz // np.uint64(parts))
+    bounds[parts] = ip.shape[0] - 1
+    return bounds
+
+
 @njit(cache=True, parallel=True)
 def _rows_parallel(ip, ix, dat, x, b, y, subtract):
-    n = ip.shape[0] - 1
+    bounds = _balanced(ip, CHUNKS)
     for c in prange(CHUNKS):
-        _rows(ip, ix, dat, x, b, y, subtract, c * n // CHUNKS, (c + 1) * n // CHUNKS)
+        _rows(ip, ix, dat, x, b, y, subtract, bounds[c], bounds[c + 1])
 
 
 @njit(cache=True)
@@ -138,10 +151,9 @@ def _sweep_block(ip, ix, dat, x, xo, b, lo, hi, forward):
 
 @njit(cache=True, parallel=True)
 def _sweep_parallel(ip, ix, dat, x, xo, b, nblocks, forward):
-    n = x.shape[0]
+    bounds = _balanced(ip, nblocks)
     for c in prange(nblocks):
-        _sweep_block(ip, ix, dat, x, xo, b, np.uint64(c * n // nblocks),
-                     np.uint64((c + 1) * n // nblocks), forward)
+        _sweep_block(ip, ix, dat, x, xo, b, bounds[c], bounds[c + 1], forward)
 
 
 @njit(cache=True)
