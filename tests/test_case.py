@@ -174,8 +174,8 @@ def test_check_is_a_pre_flight(capsys):
                                       if line.startswith("# ") and "  " in line)}
     assert float(rows["Reynolds number U_feed d / nu"].split()[0]) == pytest.approx(130.8, abs=0.1)
     assert int(rows["particles (fluid and boundary)"].split()[0]) > 16000
-    # laminar-d010 took 10,872 steps at the default dt_max (2026-12-17)
-    assert int(rows["steps"]) == pytest.approx(10872, rel=0.05)
+    # laminar-d010 took 13,427 steps at the default dt_max (2026-12-17)
+    assert int(rows["steps"]) == pytest.approx(13427, rel=0.02)
     assert "estimated wall time on 2 cores" in rows
 
 

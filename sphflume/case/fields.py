@@ -80,7 +80,7 @@ class Numerics:
                    kind="dt")
     cfl: float = F(0.25, "CFL number of the adaptive step, dt <= cfl h / |u|max", "-", lo=0.0,
                    hi=1.0, lo_open=True)
-    dt_max: float = F(5e-3, "largest adaptive step (the largest that kept laminar-d010 within "
+    dt_max: float = F(3e-3, "largest adaptive step (the largest that kept laminar-d010 within "
                       "2% of eq. 20: docs/performance.md)", "s", lo=0.0, lo_open=True)
     leak: str = F("stop", "fluid that crosses the bed or a wall, or leaves the domain: 'stop' "
                   "(a fatal health condition, exit 3) or 'count' (removed, counted as "

@@ -7,10 +7,6 @@ import math
 # measured time-stepping rate of laminar-d010 at dx = 0.005 on 2 threads (`make run`,
 # 2026-12-16: 0.35 M particle-steps/s); the estimate scales with the particle count
 RATE_PARTICLE_STEPS_PER_S = 3.5e5
-# the force limit 0.25 (h/|a|)^(1/2) cannot be known before the run: the projection's
-# particle accelerations (largest at the open ends) held laminar-d010's mean step at 0.73 of
-# the other limits (dt_max = 5e-3: 10,872 steps for 40 s, 2026-12-17)
-MEAN_STEP_FRACTION = 0.73
 LAMINAR_RE = 500.0  # open-channel flow, Re = U_mean d / nu: laminar below about 500
 
 
@@ -34,19 +30,21 @@ def derived(case):
     dt = c.numerics.dt if c.numerics.dt != "auto" else _adaptive_dt(c)
     steps = math.ceil(c.run.t_end / dt)
     rows += [("particles (fluid and boundary)", n, "-"),
-             ("time step" + (" (adaptive, estimated mean)" if c.numerics.dt == "auto" else ""), dt, "s"),
+             ("time step" + (" (adaptive, estimated)" if c.numerics.dt == "auto" else ""), dt, "s"),
              ("steps", steps, "-"),
              ("estimated wall time on 2 cores", n * steps / RATE_PARTICLE_STEPS_PER_S / 60, "min")]
     return rows
 
 
 def _adaptive_dt(c):
-    """The adaptive step's mean: its limits for the feed velocity (the flow's own may be
-    faster), times the measured share the force limit leaves."""
+    """The adaptive step's limits for the feed velocity (the flow's own may be faster).
+    The force limit 0.25 (h/|a|)^(1/2) depends on the projection's particle accelerations
+    and is not known before the run: g stands in for |a| (at the default cap laminar-d010's
+    mean step was 2.98e-3 s against the cap's 3e-3)."""
     num = c.numerics
     umax = max(c.flow.feed_velocity * (1.5 if not c.turbulent else 1.1), 1e-6)
-    return MEAN_STEP_FRACTION * min(num.cfl * c.h / umax, 0.125 * c.h ** 2 / c.fluid.nu,
-                                    0.25 * math.sqrt(c.h / c.fluid.gravity), num.dt_max)
+    return min(num.cfl * c.h / umax, 0.125 * c.h ** 2 / c.fluid.nu,
+               0.25 * math.sqrt(c.h / c.fluid.gravity), num.dt_max)
 
 
 def regime_warnings(case):
