@@ -5,8 +5,9 @@ of the wall time."""
 import math
 
 # measured time-stepping rate of laminar-d010 at dx = 0.005 on 2 threads (`make run`,
-# 2026-12-16: 0.35 M particle-steps/s); the estimate scales with the particle count
-RATE_PARTICLE_STEPS_PER_S = 3.5e5
+# 2026-12-17: 0.24 M particle-steps/s in a slow hour of a shared machine, 0.33 M in the
+# benchmark); the estimate scales with the particle count
+RATE_PARTICLE_STEPS_PER_S = 2.5e5
 LAMINAR_RE = 500.0  # open-channel flow, Re = U_mean d / nu: laminar below about 500
 
 
