@@ -24,7 +24,8 @@ def tank(tmp_path_factory):
 
 def test_still_water_is_hydrostatic_after_2s(tank):
     s, out = tank
-    assert s["status"] == "finished" and s["t_end_s"] == pytest.approx(2.0)
+    # the run ends with the step that reaches t_end (at most one step past it)
+    assert s["status"] == "finished" and 2.0 <= s["t_end_s"] < 2.0 + 3e-3
     # bottom pressure within 2% of rho0 g H (measured 0.02% low)
     assert abs(s["bottom_pressure_ratio"] - 1) < 0.02
     # mean pressure profile over the last second against rho0 g (H - y): measured 0.03%
