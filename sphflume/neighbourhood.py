@@ -65,6 +65,7 @@ def neighbourhood(parts, bed, free_surface, h, m, rho0):
         vol = np.where(dry, 0.0, vol)
         # only the particles beside a dry one see other volumes
         beside = op.any_neighbour(nb.indptr, nb.j, dry)
-        op.geometry_update(*args, nb.fij, vol, beside, divr.copy(), L, normal)
+        # (div r stays the first pass's: the free-surface test was made with it)
+        op.geometry_update(*args, nb.fij, vol, beside, np.empty_like(divr), L, normal)
     return StepFields(nb=nb, kind=kind, rho=rho, vol=vol, divr=divr, L=L, normal=normal,
                       solved=solved, surface=surf, dry=dry)

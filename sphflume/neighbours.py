@@ -1,9 +1,10 @@
 """Cell-linked-list neighbour search (O(N)), returned as a CSR pair list.
 
-Pairs exclude the particle itself. The indices are unsigned: numba then indexes
-without the negative-index wrap-around test, which nearly halved every pair loop. For every pair (a, b) we keep b, the
-separation r_ab = r_a - r_b, its length, W_ab and F_ab = (dW/dr)/r so that
-grad_a W_ab = r_ab * F_ab. Operators then never recompute the kernel.
+Pairs exclude the particle itself. For every pair (a, b) we keep b, the separation
+r_ab = r_a - r_b, its length, W_ab and F_ab = (dW/dr)/r so that grad_a W_ab = r_ab * F_ab:
+the operators at r_t never recompute the kernel (rho* at r* does, density_at). The indices
+are unsigned: numba then indexes without its negative-index (wrap-around) test, which
+nearly halved every pair loop.
 """
 
 from dataclasses import dataclass

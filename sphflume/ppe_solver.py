@@ -99,6 +99,7 @@ class PressureSolver:
         if self.method == "direct":
             x = spla.spsolve(A.tocsc(), b)
             its = 1
+            res = float(np.linalg.norm(b - A @ x)) / bnorm
         else:
             # the hierarchy fits one system size (deleted particles are parked and their
             # slots reused, so the size changes only when the flume holds more particles)
@@ -122,9 +123,7 @@ class PressureSolver:
             its, _ = H.solve(b, x, self.tol, self.maxiter)
             if stale:
                 self._iters_at_build = max(its, 1)
-        # the true residual, not CG's recursive one
-        res = (H.residual_norm(b, x) if self.method != "direct"
-               else float(np.linalg.norm(b - A @ x))) / bnorm
+            res = H.residual_norm(b, x) / bnorm  # the true residual, not CG's recursive one
         self.last_iterations, self.last_residual = its, res
         self.total_iterations += its
         self.solves += 1

@@ -32,16 +32,16 @@ def test_blocks_keep_the_iterations_and_the_solution():
     """40,000 unknowns in 16 blocks: CG reaches 1e-8 in at most 2 iterations more than
     with one block (plain symmetric Gauss-Seidel), and solves the system."""
     A, b = _poisson(200, 200)
+    assert amg_cg.n_blocks(A.shape[0]) == 16
     its = {}
-    for rows in (10 ** 9, amg_cg.ROWS_PER_BLOCK):
+    for blocks in (1, 16):
         s = PressureSolver(tol=1e-8)
         s._build(A)
-        s._hierarchy.blocks[0] = amg_cg.n_blocks(A.shape[0]) if rows < 10 ** 9 else 1
+        s._hierarchy.blocks[0] = blocks
         x = np.zeros_like(b)
-        its[rows], res = s._hierarchy.solve(b, x, 1e-8, 200)
+        its[blocks], _ = s._hierarchy.solve(b, x, 1e-8, 200)
         assert np.linalg.norm(b - A @ x) <= 1.001e-8 * np.linalg.norm(b)
-    assert amg_cg.n_blocks(A.shape[0]) == 16
-    assert its[amg_cg.ROWS_PER_BLOCK] <= its[10 ** 9] + 2
+    assert its[16] <= its[1] + 2
 
 
 def test_same_bits_on_one_and_two_threads():
