@@ -1,5 +1,12 @@
 """Uniform open-channel flow: the laminar profile eq. (20), the smooth-bed power law
-eq. (21), the smooth-wall log law, and development lengths."""
+eq. (21), the law of the wall (smooth, rough and between), and development lengths.
+
+The law of the wall of a bed of equivalent sand roughness k_s is
+u+ = ln(E y+ / (1 + C k_s+)) / kappa, E = exp(kappa B), C = E / 30 (Cebeci & Bradshaw's
+roughness function ln(1 + C k_s+) / kappa, with C chosen so that the fully rough limit is
+Nikuradse's u/u* = ln(30 y / k_s) / kappa): the smooth law u+ = ln(y+)/kappa + B for
+k_s+ -> 0, the rough law for k_s+ >> 1/C, a monotone blend between. Below the crossing
+with u+ = y+ (y+ = 11.1 on a smooth bed) the viscous sublayer is taken."""
 
 import math
 
@@ -20,12 +27,22 @@ def power_law_profile(y, depth, u_max, m=6.0):
     return u_max * eta ** (1.0 / m)
 
 
-def log_law_profile(y, u_star, nu, kappa=KAPPA, b=LOG_B):
-    """Smooth-wall law of the wall in wall units: u+ = y+ in the viscous sublayer,
-    u+ = ln(y+)/kappa + B above the crossing of the two (y+ = 11.1 for kappa = 0.41,
-    B = 5.2), u* = sqrt(g d S0)."""
+ROUGH_C = math.exp(KAPPA * LOG_B) / 30.0  # C of the roughness function: rough limit ln(30 y/k_s)
+
+
+def roughness_shift(u_star, ks, nu):
+    """Delta B = ln(1 + C k_s+) / kappa, k_s+ = k_s u*/nu: how far the law of the wall
+    of a rough bed lies below the smooth one (0 for a smooth bed)."""
+    return np.log1p(ROUGH_C * np.asarray(ks, float) * u_star / nu) / KAPPA
+
+
+def log_law_profile(y, u_star, nu, ks=0.0, kappa=KAPPA, b=LOG_B):
+    """The law of the wall in wall units, u+ = ln(y+)/kappa + B - Delta B(k_s+)
+    (roughness_shift; the smooth law for ks = 0, u/u* = ln(30 y/k_s)/kappa fully rough),
+    and u+ = y+ below its crossing with the viscous sublayer; u* = sqrt(g d S0)."""
     yp = np.maximum(np.asarray(y, float) * u_star / nu, 1e-12)
-    return u_star * np.maximum(np.minimum(yp, np.log(yp) / kappa + b), 0.0)
+    log = np.log(yp) / kappa + b - roughness_shift(u_star, ks, nu)
+    return u_star * np.maximum(np.minimum(yp, log), 0.0)
 
 
 def hydrostatic(y, surface, rho0, g):
@@ -58,7 +75,8 @@ def turbulent_development_length(depth, u_mean, nu):
     return D * 4.4 * max(u_mean * D / nu, 1.0) ** (1 / 6)
 
 
-def log_law_mean(depth, u_star, nu):
-    """Depth mean of the smooth-wall log law u = u* [ln(y u*/nu)/kappa + B]:
-    u* [(ln(d u*/nu) - 1)/kappa + B]."""
-    return u_star * ((math.log(max(depth * u_star / nu, 1.0)) - 1.0) / KAPPA + LOG_B)
+def log_law_mean(depth, u_star, nu, ks=0.0):
+    """Depth mean of the law of the wall u = u* [ln(y u*/nu)/kappa + B - Delta B]:
+    u* [(ln(d u*/nu) - 1)/kappa + B - Delta B] (log_law_profile)."""
+    shift = float(roughness_shift(u_star, ks, nu))
+    return u_star * ((math.log(max(depth * u_star / nu, 1.0)) - 1.0) / KAPPA + LOG_B - shift)

@@ -19,7 +19,8 @@ H = 1.2 * DX
 class _Case:  # the fields MirrorBed reads
     def __init__(self, treatment, wall_function="none"):
         self.h = H
-        self.bed = type("Bed", (), {"treatment": treatment, "wall_function": wall_function})()
+        self.bed = type("Bed", (), {"treatment": treatment, "wall_function": wall_function,
+                                    "roughness": 0.0})()
         self.fluid = type("Fluid", (), {"nu": 1e-6})()
 
 
@@ -153,6 +154,22 @@ def test_log_law_friction_velocity_solves_both_branches():
     yp = y * us / nu  # 12.5, 50, 500, 1.0, 2.0
     u = np.where(yp > 11.06, us * (np.log(yp) / KAPPA + LOG_B), us * yp)
     assert np.allclose(log_law_u_star(u, y, nu), us, rtol=1e-10)
+
+
+@pytest.mark.parametrize("ks", [1e-5, 1e-3, 0.025])
+def test_rough_friction_velocity_inverts_the_rough_law(ks):
+    """u* from the speed at y on a bed of roughness k_s, from hydraulically smooth
+    (k_s+ < 1) to fully rough (k_s+ ~ 1000): the law of the wall it was made from; among
+    the roughness elements (y < k_s/10) the u* of y = k_s/10."""
+    from sphflume.boundaries.wall_function import log_law_u_star
+    from sphflume.hydraulics import log_law_profile
+    nu = 1e-6
+    us = np.array([0.005, 0.02, 0.05, 0.01, 0.04])
+    y = np.maximum(np.array([0.0025, 0.005, 0.01, 1e-4, 0.02]), 0.1 * ks)
+    u = np.array([log_law_profile(yi, ui, nu, ks) for yi, ui in zip(y, us)])
+    assert np.allclose(log_law_u_star(u, y, nu, ks), us, rtol=1e-10)
+    low = y == 0.1 * ks
+    assert np.allclose(log_law_u_star(u, 0.05 * y, nu, ks)[low], us[low], rtol=1e-10)
 
 
 @pytest.mark.parametrize("theta", [0.0, 0.3])

@@ -48,6 +48,8 @@ def test_overrides():
     ("flow.depth", "--set"),
     ("output.section=99", "output.section"),
     ("bed.wall_function=log-law", "bed.wall_function"),  # needs the free-slip mirror
+    ("bed.roughness=0.01", "bed.roughness"),  # needs the log-law wall function
+    ("bed.roughness=-0.01", "bed.roughness"),
     ("numerics.reorder_every=-1", "numerics.reorder_every"),
 ])
 def test_bad_values_name_the_field(override, key):

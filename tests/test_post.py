@@ -59,6 +59,21 @@ def test_log_law_and_its_power_law_index():
         assert 8.0 < m < 9.5
 
 
+def test_rough_law_of_the_wall_limits():
+    """A fully rough bed (k_s+ = 1000) holds Nikuradse's u/u* = ln(30 y/k_s)/kappa to 1%
+    of u* (the blend leaves ln(1 + 1/(C k_s+))/kappa = 0.0087), a hydraulically smooth one
+    (k_s+ = 0.01) the smooth law; the depth mean is the mean of the profile."""
+    nu, us, d = 1e-6, 0.04, 0.25
+    y = np.linspace(0.005, d, 50)
+    rough = hydraulics.log_law_profile(y, us, nu, ks=0.025)
+    assert np.abs(rough - us * np.log(30 * y / 0.025) / 0.41).max() < 1e-2 * us
+    smooth = hydraulics.log_law_profile(y, us, nu)
+    assert np.abs(hydraulics.log_law_profile(y, us, nu, ks=2.5e-7) - smooth).max() < 1e-2 * us
+    yy = np.linspace(0.0, d, 200001)[1:]
+    mean = np.trapezoid(hydraulics.log_law_profile(yy, us, nu, ks=0.025), yy) / d
+    assert hydraulics.log_law_mean(d, us, nu, ks=0.025) == pytest.approx(mean, rel=1e-3)
+
+
 def test_shear_stress_budget_of_a_sampled_shear_flow():
     """Samples of u = U(y) + a xi, v = -b xi (xi of unit variance): the budget returns
     the resolved Reynolds stress -<u'v'> = a b, the viscous nu0 dU/dy and the eddy

@@ -63,8 +63,8 @@ class MirrorBed(Bed):
     pressure copied with the hydrostatic increment rho0 g . (r_m - r) (so that
     dP/dn = rho0 g . n, dP'/dn = 0 for the dynamic part). Reflection is an isometry,
     so a pair (a, mirror of b) couples as (b, mirror of a) and the PPE matrix stays
-    symmetric. With bed.wall_function = 'log-law' the bed also exerts the smooth-wall
-    shear stress (boundaries.wall_function)."""
+    symmetric. With bed.wall_function = 'log-law' the bed also exerts the shear stress
+    of the law of the wall, smooth or of roughness bed.roughness (boundaries.wall_function)."""
 
     SOURCES = (FLUID, OUTFLOW, INLET, INFLOW_WALL, INFLOW_DUMMY)
 
@@ -72,6 +72,7 @@ class MirrorBed(Bed):
         self.poly = np.ascontiguousarray(geometry.poly, float)
         self.reach = 2.0 * case.h
         self.wall_function = case.bed.wall_function == "log-law"
+        self.roughness = case.bed.roughness
         self.idx = np.zeros(0, np.int64)
         self.src = np.zeros(0, np.int64)
         self.normal = np.zeros((0, 2))
@@ -127,7 +128,7 @@ class MirrorBed(Bed):
     def shear_acceleration(self, parts, nb, vol, nu):
         if not self.wall_function:
             return None
-        return wall_shear_acceleration(self, parts, nb, vol, nu)
+        return wall_shear_acceleration(self, parts, nb, vol, nu, self.roughness)
 
     def ppe_roles(self, parts, role, rho0, gx, gy):
         """Ghost rows are MIRRORED (folded onto their source), ghosts of dummies stay out

@@ -1,32 +1,42 @@
-"""The smooth-wall log-law wall function of the mirror bed: the bed shear stress
-tau_w = rho u*^2 that a free-slip mirror does not exert."""
+"""The log-law wall function of the mirror bed: the bed shear stress tau_w = rho u*^2
+that a free-slip mirror does not exert, from the law of the wall of a smooth or rough
+bed (bed.roughness, hydraulics.log_law_profile)."""
 
 import numpy as np
 
 from .. import operators as op
-from ..constants import KAPPA, LOG_B, SUBLAYER_Y_PLUS
+from ..constants import KAPPA, LOG_B
+from ..hydraulics import ROUGH_C
 from ..particles import FLUID, MIRROR
 
 
-def log_law_u_star(u, y, nu, iters=30):
-    """Friction velocity u* of the smooth-wall law at distance y for tangential speed u:
-    u/u* = ln(y u*/nu)/kappa + B where y+ = y u*/nu > 11.06 (the log layer), u/u* = y+
-    below (the viscous sublayer, u* = sqrt(nu u / y)). Newton on the log branch from the
-    sublayer value; vectorised."""
+def log_law_u_star(u, y, nu, ks=0.0, iters=30):
+    """Friction velocity u* of the law of the wall at distance y for tangential speed u:
+    u/u* = ln(y u*/nu)/kappa + B - Delta B(k_s u*/nu) on the log branch
+    (hydraulics.log_law_profile: smooth for ks = 0, ln(30 y/k_s)/kappa fully rough),
+    u/u* = y+ in the viscous sublayer (u* = sqrt(nu u / y)). The log branch holds where
+    the sublayer's u* would put the particle above the crossing of the two laws; there
+    Newton from the sublayer value (left of the root of a convex function: one step
+    over it, then down monotonically). A particle among the roughness elements (y below
+    k_s/10; the rough law's zero is at k_s/30) takes the stress it would have at k_s/10.
+    Vectorised."""
     u = np.abs(np.asarray(u, float))
-    y = np.maximum(np.asarray(y, float), 1e-12)
+    y = np.maximum(np.asarray(y, float), np.maximum(0.1 * np.asarray(ks, float), 1e-12))
+    c = ROUGH_C * np.asarray(ks, float) / nu
+
+    def law(v):  # u+ of the log branch at u* = v
+        return np.log(y * v / nu) / KAPPA + LOG_B - np.log1p(c * v) / KAPPA
+
     us = np.sqrt(nu * u / y)
-    log_branch = us * y / nu > SUBLAYER_Y_PLUS
-    v = np.where(log_branch, us, 0.0)
+    log_branch = law(np.maximum(us, 1e-12)) < us * y / nu
+    v = np.where(log_branch, us, 1.0)
     for _ in range(iters):
         v = np.maximum(v, 1e-12)
-        f = v * (np.log(y * v / nu) / KAPPA + LOG_B) - u
-        fp = np.log(y * v / nu) / KAPPA + LOG_B + 1.0 / KAPPA
-        v = v - f / fp
+        v = v - (v * law(v) - u) / (law(v) + 1.0 / (KAPPA * (1.0 + c * v)))
     return np.where(log_branch, np.maximum(v, 0.0), us)
 
 
-def wall_shear_acceleration(mirror, parts, nb, vol, nu):
+def wall_shear_acceleration(mirror, parts, nb, vol, nu, ks=0.0):
     """Acceleration of the fluid by the bed shear stress of the log-law wall function:
     a_a = -2 u*_a^2 t_a (n_a . grad gamma_a), t_a the direction of a's tangential
     velocity, n_a the bed normal, gamma the fluid fraction of a's kernel (its gradient
@@ -47,7 +57,7 @@ def wall_shear_acceleration(mirror, parts, nb, vol, nu):
     ut = u - (u * nrm).sum(1)[:, None] * nrm
     speed = np.hypot(ut[:, 0], ut[:, 1])
     y = 0.5 * np.hypot(*(parts.pos[src] - parts.pos[ghost]).T)
-    us = log_law_u_star(speed, y, nu)
+    us = log_law_u_star(speed, y, nu, ks)
     t = ut / np.maximum(speed, 1e-12)[:, None]
     acc[src] = -(us * us * weight)[:, None] * t
     return acc

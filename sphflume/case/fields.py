@@ -54,8 +54,9 @@ class Flow:
     depth: float = F(0.1, "inflow depth d (tank: water depth)", "m", lo=0.0, lo_open=True)
     feed_velocity: float | None = F(None, "piston velocity U_feed (depth-averaged inflow); default: "
                                     "the mean velocity of eq. (20), 2/3 U_max, or with a "
-                                    "turbulence model the depth mean of the smooth-wall log law, "
-                                    "u* [(ln(d u*/nu) - 1)/kappa + B], u* = sqrt(g d S0)", "m/s", lo=0.0,
+                                    "turbulence model the depth mean of the law of the wall, "
+                                    "u* [(ln(d u*/nu) - 1)/kappa + B - Delta B], u* = "
+                                    "sqrt(g d S0), Delta B from bed.roughness", "m/s", lo=0.0,
                                     hi=50.0, kind=float)
     start: str = F("plug", "initial state: 'plug' (the flume full at depth d moving at U_feed, the "
                    "sane start), 'rest' (still water, piston ramped over ramp_time) "
@@ -64,7 +65,8 @@ class Flow:
     inflow_profile: str = F("uniform", "velocity profile fed at the inlet: 'uniform' (U_feed at "
                             "every depth, the paper; the flow must develop) or 'developed' (the "
                             "eq. (20) shape 1.5 U_feed (2 y/d - (y/d)^2) or, with a turbulence "
-                            "model, the smooth-wall log law u* (ln(y u*/nu)/kappa + B), "
+                            "model, the law of the wall u* (ln(y u*/nu)/kappa + B - Delta B) of "
+                            "bed.roughness, "
                             "u* = sqrt(g d S0); same discharge; needs inflow.treatment = "
                             "'buffer')", choices=("uniform", "developed"))
     ramp_time: float = F(1.0, "piston ramp from rest to U_feed when start = 'rest'", "s", lo=0.0)
@@ -165,9 +167,14 @@ class Bed:
                        choices=("dummy", "mirror"))
     wall_function: str = F("none", "bed shear stress over a 'mirror' bed: 'none' (free slip, the "
                            "paper's Appendix I: no friction) or 'log-law' (tau_w = rho u*^2 with u* "
-                           "from the smooth-wall log law at each near-bed particle's distance and "
+                           "from the law of the wall (smooth, or of bed.roughness) at each near-bed "
+                           "particle's distance and "
                            "speed, applied through the ghosts' kernel gradient)",
                            choices=("none", "log-law"))
+    roughness: float = F(0.0, "equivalent sand roughness k_s of the bed in the log-law wall "
+                         "function, the developed inflow and the references: u/u* = "
+                         "ln(30 y/k_s)/kappa fully rough, blended to the smooth law "
+                         "by k_s+ = k_s u*/nu (docs/method.md); 0 = smooth", "m", lo=0.0, hi=1.0)
     wall_velocity: str = F("extrapolated", "velocity the wall particles present to the viscous "
                            "term: 'zero' (the paper) or 'extrapolated' (Adami et al. 2012: no-slip "
                            "on the bed line)", choices=("zero", "extrapolated"))

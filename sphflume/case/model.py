@@ -55,15 +55,21 @@ class Case:
         """Shear velocity of uniform flow, u* = sqrt(g d S0)."""
         return math.sqrt(max(self.fluid.gravity * self.flow.depth * self.flume.slope, 0.0))
 
+    def law_of_the_wall(self, y):
+        """The uniform flow's law of the wall at heights y above the bed: smooth, or of
+        bed.roughness (hydraulics.log_law_profile), u* = sqrt(g d S0)."""
+        return hydraulics.log_law_profile(y, self.u_star, self.fluid.nu, self.bed.roughness)
+
     def developed_shape(self, eta):
         """u / U_mean of the developed flow at eta = y/d, for the 'developed' inflow and
-        start: eq. (20) (laminar) or, with a turbulence model, the smooth-wall log law
-        (u+ = y+ below y+ = 11.1) with u* = sqrt(g d S0), over its depth mean."""
+        start: eq. (20) (laminar) or, with a turbulence model, the law of the wall
+        of the bed's roughness (u+ = y+ in the viscous sublayer) with u* = sqrt(g d S0),
+        over its depth mean."""
         if not self.turbulent:
             return hydraulics.laminar_shape(eta)
-        d, us, nu = self.flow.depth, self.u_star, self.fluid.nu
-        u = hydraulics.log_law_profile(np.clip(eta, 0.0, 1.0) * d, us, nu)
-        return u / hydraulics.log_law_mean(d, us, nu)
+        d = self.flow.depth
+        u = self.law_of_the_wall(np.clip(eta, 0.0, 1.0) * d)
+        return u / hydraulics.log_law_mean(d, self.u_star, self.fluid.nu, self.bed.roughness)
 
     def development_length(self, u_mean):
         """Estimated development length from a uniform inflow: laminar (Durst et al.

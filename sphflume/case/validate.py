@@ -138,7 +138,8 @@ def _feed_and_length(c):
         raise CaseError("flow.feed_velocity", None, "must be given when flume.slope <= 0 "
                         "(eq. 20 needs a positive slope)")
     if u is None:
-        u = log_law_mean(flow.depth, c.u_star, c.fluid.nu) if c.turbulent else 2.0 / 3.0 * c.u_max
+        u = (log_law_mean(flow.depth, c.u_star, c.fluid.nu, c.bed.roughness) if c.turbulent
+             else 2.0 / 3.0 * c.u_max)
     if c.flow.feed_velocity is None:
         _within_limits("flow", "feed_velocity", u, "eq. (20) or the log law")
     if length is None and fl.bed:
@@ -236,6 +237,9 @@ def _combinations(c):
         raise CaseError("bed.wall_function", c.bed.wall_function,
                         f"needs bed.treatment = 'mirror' (a free-slip mirror bed), not "
                         f"{c.bed.treatment!r}: the no-slip beds have their own friction")
+    if c.bed.roughness > 0 and c.bed.wall_function != "log-law":
+        raise CaseError("bed.roughness", c.bed.roughness, "needs bed.wall_function = 'log-law' "
+                        "(on a mirror bed): the particle beds have no roughness of their own")
     if isinstance(num.dt, float) and num.dt < num.dt_min:
         raise CaseError("numerics.dt", num.dt, f"must be >= numerics.dt_min = {num.dt_min:g} s")
 

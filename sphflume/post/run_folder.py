@@ -6,7 +6,6 @@ from pathlib import Path
 
 import numpy as np
 
-from ..hydraulics import log_law_profile
 from ..io import output
 from ..particles import FLUID
 from .budget import carried_fraction, shear_stress_budget
@@ -66,7 +65,7 @@ def window_profiles(run_dir, window):
                    u_top_ref=float(ref[-1]))
         if case.turbulent and case.u_max > 0:
             row["fitted_m"] = fit_power_law(y, u, depth)[0]
-            u_log = log_law_profile(y, case.u_star, case.fluid.nu)
+            u_log = case.law_of_the_wall(y)
             row["l2_log_law"] = profile_errors(u, u_log)[0]
         rows.append(row)
     if rows:

@@ -3,7 +3,7 @@
 import numpy as np
 
 from ..constants import KAPPA, LOG_B
-from ..hydraulics import hydrostatic, log_law_profile, power_law_profile
+from ..hydraulics import hydrostatic, power_law_profile
 from ..io import figures, output
 from ..particles import FLUID
 from .profiles import fit_power_law, profile_errors
@@ -59,12 +59,14 @@ def _channel_section(case, sim, sampler, out, uv, pm):
         title += f", L2 = {l2:.3f}"
     if case.turbulent and case.u_max > 0:
         m, u_m = fit_power_law(y, u, depth)
-        u_log = log_law_profile(y, case.u_star, case.fluid.nu)
+        u_log = case.law_of_the_wall(y)
         l2_log, _ = profile_errors(u, u_log)
         s.update(fitted_m=round(m, 3), profile_l2_error_log_law=round(l2_log, 5))
         u_fit = power_law_profile(y, depth, u_m, m)
         extra = {"u_log_law": u_log, "u_power_fit": u_fit}
-        plots = {f"log law (kappa = {KAPPA}, B = {LOG_B})": u_log,
+        law = (f"log law (kappa = {KAPPA}, B = {LOG_B})" if case.bed.roughness == 0 else
+               f"rough log law (k_s = {case.bed.roughness:g} m)")
+        plots = {law: u_log,
                  f"eq. (21) fitted, m = {m:.2f}": u_fit}
         title += f", m = {m:.2f}"
     output.write_profile_csv(out / "profile.csv", y, u, u_ref, extra)
