@@ -4,8 +4,8 @@ strain rate comes from the kernel-gradient-corrected velocity gradient (exact fo
 fields, so a rigid-body motion gives nu_T = 0 to round-off).
 
 The mixing-length closure (turbulence.model = "mixing-length") puts the same stress form on
-Prandtl's length l = kappa y (1 - y/d)^(1/2) (Nezu & Nakagawa 1993) with van Driest's
-damping, instead of the particle-scale Cs dx: its uniform flow carries tau = rho u*^2 (1 - y/d),
+Prandtl's length l = kappa y (1 - y/D)^(1/2) (Nezu & Nakagawa 1993; y the distance to the
+bed, D the local depth) with van Driest's damping, instead of the particle-scale Cs dx: its uniform flow carries tau = rho u*^2 (1 - y/d),
 which the particle-scale SPS of a 2D flume cannot (`sphflume budget` measures it)."""
 
 import numpy as np
@@ -13,8 +13,9 @@ from numba import njit, prange
 
 from . import operators as op
 from .constants import C_MU, KAPPA, VAN_DRIEST_A
-from .geometry import distance_to_polyline
+from .geometry import bed_height, distance_to_polyline
 from .particles import DUMMY, INFLOW_DUMMY
+from .water_level import WaterLevel
 
 
 class Laminar:
@@ -71,17 +72,25 @@ class SPS(EddyViscosity):
 
 
 class MixingLength(EddyViscosity):
-    """turbulence.model = 'mixing-length': nu_T = l^2 |S| with Prandtl's length of a
-    uniform channel of the inflow depth over the bed polyline (mixing_length)."""
+    """turbulence.model = 'mixing-length': nu_T = l^2 |S| with Prandtl's length
+    (mixing_length) at each particle's distance y from the bed polyline and the local
+    depth D = eta(x) - bed(x) to the water level of the step (WaterLevel, columns 2 dx
+    wide): over a trench or a step the length follows the water column a particle is in."""
 
     def __init__(self, case, geometry):
         super().__init__(case, geometry)
         self.poly = geometry.poly
-        self.depth, self.u_star, self.nu = case.flow.depth, case.u_star, case.fluid.nu
+        self.u_star, self.nu, self.ks = case.u_star, case.fluid.nu, case.bed.roughness
+        dx = case.numerics.dx
+        self.level = WaterLevel(geometry.x_min, geometry.x_max, 2 * dx, dx)
+
+    def local_depth(self, parts):
+        eta = self.level.at(parts.pos[:, 0], self.level.level(parts.kind, parts.pos))
+        return np.maximum(eta - bed_height(self.poly, parts.pos[:, 0]), 1e-12)
 
     def coefficients(self, parts, dummies):
         y = distance_to_polyline(parts.pos, self.poly)
-        lm = mixing_length(y, self.depth, self.u_star, self.nu, KAPPA)
+        lm = mixing_length(y, self.local_depth(parts), self.u_star, self.nu, KAPPA, ks=self.ks)
         lm[dummies] = lm[parts.partner[dummies]]  # as their gradient: the wall's
         l2 = np.asarray(lm, float) ** 2
         return l2, l2 / np.sqrt(C_MU)
@@ -103,13 +112,18 @@ def sps_stress(G, cs_dx2, ci_dx2):
     return eddy_stress(G, np.full(n, cs_dx2), np.full(n, ci_dx2))
 
 
-def mixing_length(y, depth, u_star, nu, kappa=KAPPA, a_plus=VAN_DRIEST_A):
+def mixing_length(y, depth, u_star, nu, kappa=KAPPA, a_plus=VAN_DRIEST_A, ks=0.0):
     """Prandtl's mixing length of a uniform open-channel flow, l = kappa y (1 - y/d)^(1/2)
-    (Nezu & Nakagawa 1993) times van Driest's damping 1 - exp(-y+/A+), y+ = y u*/nu,
-    A+ = 26; zero at and above the surface. With nu_T = l^2 |S| the uniform flow's stress
-    u*^2 (1 - y/d) gives du/dy = u*/(kappa y): the log law across the depth."""
+    (Nezu & Nakagawa 1993) times van Driest's damping 1 - exp(-(y+ + dy+)/A+), y+ =
+    y u*/nu, A+ = 26, with Cebeci & Chang's (1978) shift of a rough bed dy+ = 0.9
+    (k_s+^(1/2) - k_s+ exp(-k_s+/6)) (no damping on a fully rough bed); zero at and above
+    the surface; depth may vary per particle. With nu_T = l^2 |S| the uniform flow's
+    stress u*^2 (1 - y/d) gives du/dy = u*/(kappa y): the log law across the depth."""
+    depth = np.asarray(depth, float)
     eta = np.clip(np.asarray(y, float) / depth, 0.0, 1.0)
-    damp = 1.0 - np.exp(-np.maximum(y, 0.0) * u_star / (nu * a_plus))
+    ks_plus = ks * u_star / nu
+    shift = 0.9 * (np.sqrt(ks_plus) - ks_plus * np.exp(-ks_plus / 6.0))
+    damp = 1.0 - np.exp(-(np.maximum(y, 0.0) * u_star / nu + shift) / a_plus)
     return kappa * eta * depth * np.sqrt(1.0 - eta) * damp
 
 

@@ -99,3 +99,39 @@ def test_mixing_length_carries_the_uniform_flow_stress():
     # no length at the bed, at the surface and above it
     np.testing.assert_array_equal(turbulence.mixing_length(np.array([0.0, d, 1.5 * d]), d, us,
                                                            nu, kappa), 0.0)
+
+
+def test_rough_bed_mixing_length_is_undamped():
+    """On a fully rough bed (k_s+ = 1000) Cebeci & Chang's shift removes van Driest's
+    damping: l = kappa y (1 - y/d)^(1/2) to 0.02% from the first particle up (y+ = 200), and the rough
+    law's gradient u*/(kappa y) gives the uniform flow's stress u*^2 (1 - y/d)."""
+    d, us, nu, ks = 0.25, 0.04, 1e-6, 0.025
+    y = np.linspace(0.005, 0.245, 49)
+    lm = turbulence.mixing_length(y, d, us, nu, ks=ks)
+    np.testing.assert_allclose(lm, 0.41 * y * np.sqrt(1 - y / d), rtol=2e-4)
+    G = np.zeros((y.size, 4))
+    G[:, 1] = us / (0.41 * y)
+    T, _ = turbulence.mixing_length_stress(G, lm)
+    np.testing.assert_allclose(T[:, 1], us ** 2 * (1 - y / d), rtol=4e-4)
+
+
+def test_mixing_length_follows_the_local_depth_over_a_trench():
+    """Water standing at eta = 0.2 over a bed that drops from 0 to -0.15 (a trench): the
+    column levels are the top row's centre + dx/2 = 0.2 exactly, and the depth each
+    particle's mixing length uses is 0.2 - bed(x): 0.2 upstream, 0.35 in the trench."""
+    from types import SimpleNamespace
+    from sphflume.particles import FLUID
+    from sphflume.water_level import WaterLevel
+    dx = 0.01
+    poly = np.array([[-1e3, 0.0], [1.0, 0.0], [1.5, -0.15], [3.0, -0.15], [1e3, -0.15]])
+    X, Y = np.meshgrid((np.arange(300) + 0.5) * dx, (np.arange(-15, 20) + 0.5) * dx, indexing="ij")
+    pos = np.column_stack([X.ravel(), Y.ravel()])
+    pos = pos[pos[:, 1] > np.interp(pos[:, 0], poly[:, 0], poly[:, 1])]
+    kind = np.full(pos.shape[0], FLUID, np.int8)
+    level = WaterLevel(0.0, 3.0, 2 * dx, dx)
+    np.testing.assert_allclose(level.level(kind, pos), 0.2, atol=1e-12)
+    model = turbulence.MixingLength.__new__(turbulence.MixingLength)
+    model.poly, model.level = poly, level
+    D = model.local_depth(SimpleNamespace(kind=kind, pos=pos))
+    np.testing.assert_allclose(D, 0.2 - np.interp(pos[:, 0], poly[:, 0], poly[:, 1]), atol=1e-12)
+    assert D.min() == pytest.approx(0.2) and D.max() == pytest.approx(0.35)
