@@ -188,7 +188,9 @@ def _report(summary):
     """The end message: where the results are, and the profile's error."""
     from pathlib import Path
     out = summary["output_dir"]
-    names = ("summary.json", "profile.csv", "profile.png", "particles.png", "particles.pvd")
+    names = ("summary.json", "profile.csv", "profile.png", "particles.png", "particles.pvd",
+             "sections.png", "flow_field.png", "inflow_pressure.png", "probes.csv",
+             "water_level.csv")
     written = ", ".join(n for n in names if (Path(out) / n).is_file())
     print(f"sphflume: {summary['status']} after {summary['steps']} steps, "
           f"t = {summary['t_end_s']:.3f} s, wall {summary['wall_time_s']:.1f} s; results in "
@@ -201,6 +203,11 @@ def _report(summary):
                   f"fitted m = {summary['fitted_m']:.1f}")
         else:
             print(f"{at} {summary['profile_l2_error']:.4f} against eq. (20)")
+    rec = summary.get("recirculation")
+    if rec:
+        print(f"sphflume: reversed near-bed flow from x = {rec['separation_x_m']:.2f} to "
+              f"{rec['reattachment_x_m']:.2f} m (recirculation length "
+              f"{rec['recirculation_length_m']:.2f} m)")
 
 
 def _run_folder(cmd, run_dir):
@@ -257,8 +264,10 @@ def _windows(run_dir, window):
             line += f" change {100 * r['change']:.2f}%;"
         if "l2" in r:
             line += f" L2 {100 * r['l2']:.2f}%, max {100 * r['max_error']:.2f}%;"
-        line += (f" first row {r['u_first']:.4f} (ref {r['u_first_ref']:.4f}), top"
-                 f" {r['u_top']:.4f} (ref {r['u_top_ref']:.4f}) m/s")
+        refs = "u_first_ref" in r
+        line += (f" first row {r['u_first']:.4f}" + (f" (ref {r['u_first_ref']:.4f})" if refs else "")
+                 + f", top {r['u_top']:.4f}" + (f" (ref {r['u_top_ref']:.4f})" if refs else "")
+                 + " m/s")
         if "fitted_m" in r:
             line += f"; fitted m {r['fitted_m']:.2f}, L2 log law {100 * r['l2_log_law']:.2f}%"
         print(line)

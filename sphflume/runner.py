@@ -8,6 +8,7 @@ import threading
 import time
 from pathlib import Path
 
+import numpy as np
 import tomli_w
 
 from . import __version__
@@ -16,6 +17,8 @@ from .io import checkpoint, output
 from .io.run_log import Progress, RunLog
 from .post.profiles import profile_errors
 from .post.sampler import ProfileSampler, reference_profile
+from .post.sections import uniform_bed
+from .post.series import Series
 from .post.summary import summarise
 from .simulation import Simulation
 
@@ -37,7 +40,8 @@ class RestartError(ValueError):
 
 
 OUTPUTS = ("summary.json", "checkpoint.npz", "history.csv", "particles.pvd", "profile.csv", "run.log",
-           "profile.png", "particles.png")
+           "profile.png", "particles.png", "probes.csv", "water_level.csv", "sections.png",
+           "flow_field.png", "flow_field.npz", "inflow_pressure.csv", "inflow_pressure.png")
 
 
 def prepare_folder(case, out_dir, resume, force):
@@ -50,7 +54,7 @@ def prepare_folder(case, out_dir, resume, force):
                 raise OutputExists(f"{out}/ holds the results of another run: choose another "
                                    f"--out, continue it with `sphflume resume {out}`, or pass "
                                    "--force to replace it")
-            for sub in ("vtu", "snapshots"):
+            for sub in ("vtu", "snapshots", "sections"):
                 for f in (out / sub).glob("*"):
                     f.unlink()
             for name in OUTPUTS:
@@ -98,7 +102,11 @@ class Runner:
         self.case, self.out = case, out
         self.sim = Simulation(case)
         self.sampler = ProfileSampler(case, self.sim.geometry)
-        self.st = dict(pvd=[], history=[], next_out=0.0, n_out=0, particle_steps=0,
+        self.uniform = (case.flume.type == "channel"
+                        and uniform_bed(case, self.sim.geometry, case.output.section))
+        self.series = (Series(case, self.sim.geometry, self.sampler)
+                       if case.flume.type == "channel" else None)
+        self.st = dict(pvd=[], history=[], probes=[], levels=[], next_out=0.0, n_out=0, particle_steps=0,
                        wall_before=0.0, next_ckpt=0.0, resumed=0)
         self.t0 = time.perf_counter()
 
@@ -119,13 +127,27 @@ class Runner:
         """One line of history.csv: the instantaneous profile against the reference."""
         sim, case, history = self.sim, self.case, self.st["history"]
         res = self.sampler.profile(sim)
+        wet = np.flatnonzero(np.isfinite(res[:, 0]))
         row = dict(t=sim.t, step=sim.step_no, particles=sim.n_active, dt=sim.dt or 0.0,
-                   u_bed=float(res[0, 0]), u_top=float(res[-1, 0]))
-        if case.flume.type == "channel" and case.u_max > 0:
+                   u_bed=float(res[wet[0], 0]) if wet.size else float("nan"),
+                   u_top=float(res[wet[-1], 0]) if wet.size else float("nan"))
+        if self.uniform and case.u_max > 0:
             ref = reference_profile(case, self.sampler.y, sim.geometry.depth, res[:, 0])
             row["l2_error"] = float(profile_errors(res[:, 0], ref)[0])
         history.append(row)
         output.write_rows(self.out / "history.csv", history)
+        if self.series is not None:
+            self.record_series()
+
+    def record_series(self):
+        """probes.csv and water_level.csv: this instant's rows added."""
+        st, sim = self.st, self.sim
+        for key, rows, name in (("probes", self.series.probe_rows(sim.t, sim.parts), "probes.csv"),
+                                ("levels", self.series.level_rows(sim.t, sim.parts),
+                                 "water_level.csv")):
+            st.setdefault(key, []).extend(rows)
+            if st[key]:
+                output.write_rows(self.out / name, st[key])
 
     def snapshot(self):
         """history.csv, and the state as VTU (ParaView) and npz (numpy)."""

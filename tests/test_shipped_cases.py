@@ -20,7 +20,7 @@ T = 0.3
 def short_run(name, *over):
     c = C.load(CASES / f"{name}.toml")
     coarse = [f"numerics.dx={c.flow.depth / 8}", "output.vtu=false"]
-    if c.flume.type == "channel":
+    if c.flume.type == "channel" and not c.flume.bed:  # a bed polyline keeps its flume
         coarse += ["flume.length=1.0", "output.section=0.6"]
     sim = Simulation(C.load(CASES / f"{name}.toml", coarse + list(over)))
     while sim.t < T - 1e-9:
@@ -83,6 +83,13 @@ def wall_function(sim):
     assert stress == pytest.approx(sim.rho0 * sim.case.u_star ** 2, rel=0.15)
 
 
+def rough_inflow(sim):
+    """The rough bed's law of the wall feeds the first row (y = dx/2 = 0.014 m) at
+    ln(30 y/k_s)/kappa over its depth mean, 0.62 of U_feed (the smooth law: 0.83); the
+    first row holds 0.61 over 0.3-0.9 m after 0.3 s (0.83 with bed.roughness = 0)."""
+    assert first_row_over_feed(sim) < 0.72
+
+
 CHECKS = {
     "laminar-d010": [no_slip_bed], "laminar-d020": [no_slip_bed],
     "laminar-d010-developed": [developed_inflow], "tutorial": [developed_inflow],
@@ -90,6 +97,8 @@ CHECKS = {
     "turbulent-d010": [sps], "turbulent-d020": [sps], "turbulent-d040": [sps],
     "mirror-d010": [sps, wall_function], "mirror-d020": [sps, wall_function],
     "mirror-d040": [sps, wall_function], "loglaw-d010": [mixing_length, wall_function],
+    "trench": [mixing_length, rough_inflow], "trench-1in3": [rough_inflow],
+    "trench-1in10": [rough_inflow],
 }
 
 
@@ -112,6 +121,7 @@ def test_shipped_case_short(name):
     ("still-water", "pressure.hydrostatic=false", still_tank),
     ("mirror-d010", "bed.wall_function=none", wall_function),
     ("loglaw-d010", "turbulence.model=sps", mixing_length),
+    ("trench", "bed.roughness=0", rough_inflow),
 ])
 def test_the_checks_fail_with_the_option_off(name, off, check):
     over = [off, "flow.start=plug"] if "inflow_profile" in off else [off]

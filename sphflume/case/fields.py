@@ -248,6 +248,12 @@ class Output:
                                           kind=float)
     section: float | None = F(None, "x of the measured profile; default: middle of the measured "
                               "section (channel) or of the tank", "m", kind=float)
+    sections: list = F([], "x of further measured sections [x1, x2, ...]: each one's "
+                       "time-averaged profile from the local bed to the averaged free surface "
+                       "(sections/, summary.json); output.section is always one of them", "m",
+                       kind="xs")
+    probes: list = F([], "points [[x, y], ...] whose u, v, p are written at every "
+                     "output.interval (probes.csv)", "m", kind=list)
     average_window: float | None = F(None, "time window at the end of the run over which the "
                                      "profile is averaged; default 20% of t_end, at most 5 s", "s",
                                      lo=0.0, lo_open=True, kind=float)

@@ -48,6 +48,11 @@ def _check(section, f, v):
         if isinstance(v, bool) or not isinstance(v, (int, float)) or not (0 < v <= 1.0):
             raise CaseError(key, v, "must be 'auto' or a time step in seconds, > 0 and <= 1")
         return float(v)
+    if kind == "xs":
+        if not isinstance(v, list) or any(isinstance(c, bool) or not isinstance(c, (int, float))
+                                          or not math.isfinite(c) for c in v):
+            raise CaseError(key, v, "must be a list of x positions in m")
+        return [float(c) for c in v]
     if kind == list or isinstance(default, list):
         if not isinstance(v, list) or any(
                 not isinstance(p, list) or len(p) != 2 or
@@ -175,7 +180,15 @@ def _output_times(c, length, remarks):
     if window is None:
         window = min(0.2 * c.run.t_end, 5.0)
     o = c.output
-    return dict(section=float(section),
+    sections = [float(section)] + [x for x in o.sections if abs(x - section) > 1e-9]
+    for x in sections[1:]:
+        if not 0 < x < length:
+            raise CaseError("output.sections", x, f"must lie inside the flume, 0 < x < {length:g} m")
+    x_hi = length + (c.outflow.buffer or 0.0) if c.flume.type == "channel" else length
+    for pt in o.probes:
+        if not 0 <= pt[0] <= x_hi:
+            raise CaseError("output.probes", pt, f"must lie inside the flume, 0 <= x <= {x_hi:g} m")
+    return dict(section=float(section), sections=sections,
                 average_window=float(_clamped(c, "output.average_window", window, remarks)),
                 interval=_clamped(c, "output.interval", o.interval, remarks),
                 checkpoint_interval=_clamped(c, "output.checkpoint_interval",

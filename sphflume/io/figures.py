@@ -1,5 +1,5 @@
-"""The PNG figures of a run: the section profile (velocity, or a tank's pressure) and
-the particles."""
+"""The PNG figures of a run: the section profile (velocity, or a tank's pressure), the
+particles, the sections side by side and the averaged velocity field."""
 
 import numpy as np
 
@@ -81,3 +81,61 @@ def plot_particles(path, parts, title, field="speed", section=None, depth=None):
         ax.set_ylabel("y (m)")
     fig.colorbar(sc, ax=[top, win], label=label, fraction=0.03)
     _save(fig, path, dpi=110)
+
+
+def plot_sections(path, profiles, title):
+    """Each section's averaged u from the local bed to the averaged surface, side by
+    side (the paper's Fig. A3), with its reference where the bed is the uniform one."""
+    plt = _pyplot()
+    n = max(len(profiles), 1)
+    fig, axes = plt.subplots(1, n, figsize=(3.2 * n, 4.5), sharey=True, squeeze=False)
+    for ax, (cols, meta) in zip(axes[0], profiles):
+        ax.plot(cols["u"], cols["elevation"], "o-", ms=3, label="sphflume")
+        if "u_ref" in cols:
+            ax.plot(cols["u_ref"], cols["elevation"], "k-", label=meta["reference"])
+        ax.axhline(meta["bed_m"], color="0.3", lw=2)
+        ax.axhline(meta["bed_m"] + meta["depth_m"], color="tab:blue", lw=0.8, ls=":",
+                   label="averaged surface")
+        ax.axvline(0.0, color="0.5", lw=0.6)
+        ax.set_title(f"x = {meta['x_m']:.3f} m", fontsize=9)
+        ax.set_xlabel("u (m/s)")
+        ax.grid(alpha=0.3)
+    axes[0][0].set_ylabel("elevation (m)")
+    axes[0][0].legend(fontsize=7)
+    fig.suptitle(title, fontsize=9)
+    fig.tight_layout()
+    _save(fig, path)
+
+
+def plot_flow_field(path, x, y, u, v, poly, length, title, recirculation=None):
+    """The averaged velocity on a grid (speed in colour, vectors on every few nodes,
+    streamlines; the paper's Figs. 3 and 5b), with the bed and the recirculation zone."""
+    plt = _pyplot()
+    speed = np.hypot(u, v)
+    fig, ax = plt.subplots(figsize=(12, 4))
+    pc = ax.pcolormesh(x, y, np.ma.masked_invalid(speed), cmap="viridis", shading="nearest")
+    fig.colorbar(pc, ax=ax, label="|u| (m/s)")
+    uu, vv = np.ma.masked_invalid(u), np.ma.masked_invalid(v)
+    try:
+        ax.streamplot(x, y, uu, vv, color="w", linewidth=0.5, density=(4, 1), arrowsize=0.6)
+    except ValueError:  # a grid streamplot does not take (too few wet nodes)
+        pass
+    step = max(x.size // 60, 1)
+    ax.quiver(x[::step], y[::2], np.ma.masked_invalid(u[::2, ::step]),
+              np.ma.masked_invalid(v[::2, ::step]), color="k", width=0.0015)
+    inside = (poly[:, 0] >= 0) & (poly[:, 0] <= length)
+    bx = np.concatenate([[0.0], poly[inside, 0], [length]])
+    by = np.interp(bx, poly[:, 0], poly[:, 1])
+    ax.fill_between(bx, by, float(y.min()) - 0.05, color="0.5")
+    if recirculation:
+        ax.axvspan(recirculation["separation_x_m"], recirculation["reattachment_x_m"],
+                   color="r", alpha=0.12, label=f"reversed near-bed flow, "
+                   f"{recirculation['recirculation_length_m']:.2f} m")
+        ax.legend(fontsize=8, loc="upper right")
+    ax.set_xlim(0.0, length)
+    ax.set_ylim(float(y.min()) - 0.02, float(y.max()))
+    ax.set_xlabel("x (m)")
+    ax.set_ylabel("y (m)")
+    ax.set_title(title, fontsize=9)
+    fig.tight_layout()
+    _save(fig, path)

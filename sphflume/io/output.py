@@ -84,13 +84,22 @@ def write_npz(path, parts, t, step, extra=None):
     atomic_write(path, w, ".npz")
 
 
+def write_npz_arrays(path, **arrays):
+    """Named arrays as one .npz (numpy.load reads it)."""
+    def w(p):
+        with open(p, "wb") as fh:
+            np.savez_compressed(fh, **arrays)
+    atomic_write(path, w, ".npz")
+
+
 # the unit of every column a run's CSV files hold, written into the header as name_unit
 UNITS = {"y": "m", "u": "m_per_s", "u_ref": "m_per_s", "u_log_law": "m_per_s",
          "u_power_fit": "m_per_s", "p": "Pa", "p_ref": "Pa", "t": "s", "t0": "s", "t1": "s",
          "dt": "s", "u_bed": "m_per_s", "u_top": "m_per_s", "u_first": "m_per_s",
          "u_first_ref": "m_per_s", "u_top_ref": "m_per_s", "nu_t": "m2_per_s",
          "reynolds": "m2_per_s2", "sps": "m2_per_s2", "viscous": "m2_per_s2",
-         "total": "m2_per_s2", "uniform": "m2_per_s2"}
+         "total": "m2_per_s2", "uniform": "m2_per_s2", "elevation": "m", "v": "m_per_s",
+         "p_std": "Pa", "x": "m", "eta": "m", "q": "m2_per_s"}
 
 
 def header(name):

@@ -11,6 +11,7 @@ from ..particles import FLUID
 from .budget import carried_fraction, shear_stress_budget
 from .profiles import fit_power_law, profile_errors
 from .sampler import ProfileSampler, reference_profile
+from .sections import uniform_bed
 
 
 def _channel_run(run_dir, option, value, unit):
@@ -49,20 +50,26 @@ def window_profiles(run_dir, window):
         acc[0] += u
         acc[1] += 1
     rows, prev = [], None
+    uniform = uniform_bed(case, geo, case.output.section)
     for k in sorted(bins):
         u = bins[k][0] / bins[k][1]
         ref = reference_profile(case, y, depth, u)
         row = dict(t0=k * window, t1=(k + 1) * window, samples=bins[k][1])
         # the profile's change from the window before, relative: 0 when steady (up to the
         # windows' sampling noise)
-        row["change"] = (float(np.linalg.norm(u - prev) / np.linalg.norm(u))
+        both = np.isfinite(u) & (np.isfinite(prev) if prev is not None else True)
+        row["change"] = (float(np.linalg.norm((u - prev)[both]) / np.linalg.norm(u[both]))
                          if prev is not None else float("nan"))
         prev = u
+        wet = np.flatnonzero(np.isfinite(u))
+        row.update(u_first=float(u[wet[0]]), u_top=float(u[wet[-1]]))
+        if not uniform:  # over a changed bed the uniform flow is no reference
+            rows.append(row)
+            continue
         if case.u_max > 0:
             l2, linf = profile_errors(u, ref)
             row.update(l2=l2, max_error=linf)
-        row.update(u_first=float(u[0]), u_first_ref=float(ref[0]), u_top=float(u[-1]),
-                   u_top_ref=float(ref[-1]))
+        row.update(u_first_ref=float(ref[0]), u_top_ref=float(ref[-1]))
         if case.turbulent and case.u_max > 0:
             row["fitted_m"] = fit_power_law(y, u, depth)[0]
             u_log = case.law_of_the_wall(y)

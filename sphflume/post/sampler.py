@@ -5,6 +5,7 @@ import numpy as np
 
 from ..hydraulics import laminar_profile, power_law_profile
 from ..particles import FLUID, OUTFLOW
+from .averages import Averages
 from .interpolation import interpolate
 from .profiles import power_law_amplitude, profile_points
 
@@ -16,8 +17,12 @@ class ProfileSampler:
     def __init__(self, case, geometry):
         self.case = case
         dx = case.numerics.dx
+        # the sections, the inflow line, the bed line and the field grid (channels)
+        self.averages = Averages(case, geometry) if case.flume.type == "channel" else None
         bed = float(geometry.bed_height(case.output.section))
-        self.points, self.y = profile_points(case.output.section, geometry.depth, dx, bed)
+        # the water column at rest over the local bed: the lattice depth over a uniform bed
+        column = geometry.surface - bed if case.flume.type == "channel" else geometry.depth
+        self.points, self.y = profile_points(case.output.section, column, dx, bed)
         self.t_start = case.run.t_end - case.output.average_window
         self.next_t = self.t_start
         self.sum = np.zeros((self.y.size, 2))
@@ -29,13 +34,14 @@ class ProfileSampler:
         P = sim.parts
         return self.interpolate(P.kind, P.pos, P.rho, np.column_stack([P.vel, P.p]))
 
-    def interpolate(self, kind, pos, rho, values):
+    def interpolate(self, kind, pos, rho, values, points=None):
         """MLS kernel interpolation of the flow particles' (N, k) values at the sample
-        points (a run's state or a snapshot's arrays)."""
+        points, or at `points` (a run's state or a snapshot's arrays)."""
         f = (kind == FLUID) | (kind == OUTFLOW)
         c = self.case
         vol = c.fluid.rho0 * c.numerics.dx ** 2 / rho[f]
-        return interpolate(pos[f], vol, values[f], self.points, c.h, "mls")
+        return interpolate(pos[f], vol, values[f], self.points if points is None else points,
+                           c.h, "mls")
 
     def maybe_sample(self, sim):
         if sim.t + 1e-12 < self.next_t:
@@ -47,17 +53,25 @@ class ProfileSampler:
             self.sum_p[ok] += res[ok, 2]
             self.n += 1
             self.next_t = sim.t + self.case.output.average_every
+            if self.averages is not None:
+                P = sim.parts
+                fields = np.column_stack([P.vel, P.p])
+                self.averages.add(P.kind, P.pos, lambda pts: self.interpolate(
+                    P.kind, P.pos, P.rho, fields, pts))
 
     def state(self):
         """The accumulators, for a checkpoint (JSON: floats round-trip exactly)."""
         return dict(sum=self.sum.tolist(), sum_p=self.sum_p.tolist(), n=self.n,
-                    next_t=self.next_t, t_start=self.t_start)
+                    next_t=self.next_t, t_start=self.t_start,
+                    averages=self.averages.state() if self.averages is not None else None)
 
     def restore(self, s):
         if abs(s.get("t_start", self.t_start) - self.t_start) > 1e-9:
             return  # run.t_end was extended: the window moved, start its average afresh
         self.sum, self.sum_p = np.array(s["sum"]), np.array(s["sum_p"])
         self.n, self.next_t = s["n"], s["next_t"]
+        if self.averages is not None and s.get("averages") is not None:
+            self.averages.restore(s["averages"])
 
     def mean(self):
         if self.n == 0:

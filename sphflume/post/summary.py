@@ -9,6 +9,7 @@ from ..particles import FLUID
 from .profiles import fit_power_law, profile_errors
 from .run_folder import stress_budget
 from .sampler import reference_profile
+from .sections import inflow_pressure, section_profiles, separation, uniform_bed
 
 
 def summarise(case, sim, sampler, out, wall, particle_steps):
@@ -31,9 +32,13 @@ def summarise(case, sim, sampler, out, wall, particle_steps):
             s["u_max_eq20_m_per_s"] = case.u_max
         s["feed_velocity_m_per_s"] = case.flow.feed_velocity
     mean = sampler.mean()
+    if mean is not None and sampler.averages is not None:
+        s.update(_averages(case, sim, sampler.averages, out))
     if mean is not None:
-        section = _channel_section if case.flume.type == "channel" else _tank_section
-        s.update(section(case, sim, sampler, out, *mean))
+        if case.flume.type == "tank":
+            s.update(_tank_section(case, sim, sampler, out, *mean))
+        elif uniform_bed(case, sim.geometry, case.output.section):
+            s.update(_channel_section(case, sim, sampler, out, *mean))
     figures.plot_particles(out / "particles.png", P, f"{case.case.name}, t = {sim.t:.2f} s",
                            case.output.plot_field, case.output.section, sim.geometry.depth)
     return s
@@ -105,4 +110,41 @@ def _tank_section(case, sim, sampler, out, uv, pm):
                          f"{case.case.name}: pressure at x = {case.output.section:.2f} m, "
                          f"averaged over t = {sampler.t_start:.3g}-{sim.t:.3g} s, L2 = {l2:.4f}",
                          ref_label="hydrostatic", depth=depth, xlabel="p (Pa)")
+    return s
+
+
+def _averages(case, sim, averages, out):
+    """The sections (sections/x_*.csv, sections.png; the first is output.section, and
+    its table is profile.csv where the bed under it is not the uniform channel's), the
+    near-bed separation, the inflow pressure (inflow_pressure.csv, .png) and the averaged
+    velocity field (flow_field.png, flow_field.npz)."""
+    geo, s = sim.geometry, {}
+    profiles = section_profiles(case, geo, averages)
+    (out / "sections").mkdir(exist_ok=True)
+    for cols, meta in profiles:
+        output.write_csv(out / "sections" / f"x_{meta['x_m']:.3f}.csv", cols)
+    s["sections"] = [meta for _, meta in profiles]
+    if not uniform_bed(case, geo, case.output.section) and len(profiles[0][0]["y"]):
+        cols = profiles[0][0]
+        output.write_csv(out / "profile.csv", cols)
+        s.update(profile_section_x_m=case.output.section, profile_samples=profiles[0][1]["samples"])
+    window = f"averaged over t = {case.run.t_end - case.output.average_window:.3g}-{sim.t:.3g} s"
+    figures.plot_sections(out / "sections.png", profiles, f"{case.case.name}: sections, {window}")
+    sep = separation(case, averages)
+    s["recirculation"] = sep
+    m = averages.grid.mean()
+    shape = (averages.grid_y.size, averages.grid_x.size)
+    u, v = m["u"].reshape(shape), m["v"].reshape(shape)
+    output.write_npz_arrays(out / "flow_field.npz", x=averages.grid_x, y=averages.grid_y, u=u, v=v,
+                            p=m["p"].reshape(shape), bed_x=geo.poly[:, 0], bed_y=geo.poly[:, 1])
+    figures.plot_flow_field(out / "flow_field.png", averages.grid_x, averages.grid_y, u, v, geo.poly,
+                            case.flume.length, f"{case.case.name}: velocity, {window}", sep)
+    inflow, table = inflow_pressure(case, averages)
+    if inflow is not None:
+        s["inflow_pressure"] = inflow
+        output.write_csv(out / "inflow_pressure.csv", table)
+        figures.plot_profile(out / "inflow_pressure.png", table["y"], table["p"], table["p_ref"],
+                             f"{case.case.name}: pressure at x = {inflow['x_m']:.3f} m (inflow "
+                             f"region), {window}, L2 = {inflow['l2_error']:.4f}",
+                             ref_label="hydrostatic", depth=inflow["depth_m"], xlabel="p (Pa)")
     return s
