@@ -18,12 +18,13 @@ ROOT = Path(__file__).resolve().parents[1]
 
 
 def short_overrides(case):
-    """A coarse, 1-m version of a case: at least 8 particles over the depth."""
+    """A coarse version of a case: 8 particles over the depth, a 1-m flume (unless
+    its bed is a polyline)."""
     from sphflume.case import load
     c = load(case)
     dx = c.flow.depth / 8
     over = [f"numerics.dx={dx}", "output.vtu=false"]
-    if c.flume.type == "channel":
+    if c.flume.type == "channel" and not c.flume.bed:  # a bed polyline keeps its flume
         over += ["flume.length=1.0", "output.section=0.6"]
     return over
 

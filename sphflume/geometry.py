@@ -144,17 +144,23 @@ def _inflow_columns(case, poly, n_rows, first):
 
 def _fill(case, parts, fl, poly, depth, piston):
     """The fluid (OUTFLOW past x_out) at rest, as a plug at U_feed or in the developed
-    profile, and the hydrostatic pressure below the surface (the first PPE's warm start)."""
+    profile, and the hydrostatic pressure below the surface (the first PPE's warm start).
+    Where the bed is not at the inflow's level (a trench, a step) the water column is
+    D = surface - bed deep and the profile is stretched over it and scaled by d/D: the
+    discharge is the inflow's everywhere, so the flume does not start with a surge."""
     tank, L = case.flume.type == "tank", case.flume.length
     u0 = case.flow.feed_velocity if (not tank and case.flow.start != "rest") else 0.0
     fk = np.where(fl[:, 0] > L, OUTFLOW, FLUID) if not tank else np.full(fl.shape[0], FLUID)
+    bed0 = bed_height(poly, 0.0)
     for k in (FLUID, OUTFLOW):
         sel = fl[fk == k]
         if sel.size:
+            bed = bed_height(poly, sel[:, 0])
+            column = np.where(bed == bed0, depth, bed0 + depth - bed)
             v = np.zeros_like(sel)
-            v[:, 0] = u0
+            v[:, 0] = u0 * depth / column
             if case.flow.start == "developed":
-                v[:, 0] *= case.developed_shape((sel[:, 1] - bed_height(poly, sel[:, 0])) / depth)
+                v[:, 0] *= case.developed_shape((sel[:, 1] - bed) / column)
             parts.append(sel, v, k, rho0=case.fluid.rho0)
     if piston is not None:
         parts.vel[piston.start:piston.stop, 0] = u0

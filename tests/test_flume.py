@@ -18,7 +18,8 @@ def flume(tmp_path_factory):
     out = tmp_path_factory.mktemp("flume")
     c = C.load(ROOT / "cases" / "laminar-d010.toml",
                ["numerics.dx=0.0125", "flume.length=1.0", "output.section=0.6", "run.t_end=4.0",
-                "output.average_window=1.0", "output.interval=1.0"])
+                "output.average_window=1.0", "output.interval=1.0",
+                "output.probes=[[0.6, 0.05], [0.3, 0.02]]"])
     return run(c, out, quiet=True), out, c
 
 
@@ -55,6 +56,32 @@ def test_flume_writes_a_paraview_series(flume):
     m = meshio.read(out / files[-1])
     assert {"velocity", "pressure", "density", "kind"} <= set(m.point_data)
     assert (out / "profile.png").stat().st_size > 1000
+
+
+def test_probe_series_is_the_snapshot_it_was_sampled_from(flume):
+    """probes.csv at an output time holds the MLS interpolation of that output's
+    snapshot at the probe (to the CSV's 6 digits); water_level.csv carries the feed
+    discharge U_feed d through the measured reach to 5% once the flow has settled."""
+    import pandas as pd
+    from sphflume.geometry import build
+    from sphflume.post.sampler import ProfileSampler
+    s, out, c = flume
+    probes = pd.read_csv(out / "probes.csv")
+    snap = np.load(out / "snapshots" / "step_00002.npz")
+    t = float(snap["t"])
+    rows = probes[np.isclose(probes["t_s"], t, rtol=0, atol=1e-9)].sort_values("probe")
+    assert len(rows) == 2
+    sampler = ProfileSampler(c, build(c)[1])
+    vals = sampler.interpolate(snap["kind"], snap["pos"], snap["rho"],
+                               np.column_stack([snap["vel"], snap["p"]]),
+                               rows[["x_m", "y_m"]].to_numpy())
+    got = rows[["u_m_per_s", "v_m_per_s", "p_Pa"]].to_numpy()
+    np.testing.assert_allclose(got, vals, rtol=1e-5, atol=1e-6 * np.abs(vals).max())
+    levels = pd.read_csv(out / "water_level.csv")
+    last = levels[levels["t_s"] == levels["t_s"].max()]
+    reach = last[(last["x_m"] > 0.2) & (last["x_m"] < 0.9)]
+    assert reach["q_m2_per_s"].mean() == pytest.approx(c.flow.feed_velocity * 0.1, rel=0.05)
+    assert reach["eta_m"].mean() == pytest.approx(0.1, abs=0.01)
 
 
 def test_windows_judge_the_development(flume, capsys):

@@ -1,0 +1,110 @@
+"""The measurements of a channel over any bed: point averages under water, sections
+from the local bed to the averaged surface, separation and reattachment, the inflow
+pressure line, and the series of water level, discharge and probes."""
+
+from types import SimpleNamespace
+
+import numpy as np
+import pytest
+
+from sphflume.geometry import build
+from sphflume.particles import FLUID
+from sphflume.post import sections
+from sphflume.post.averages import Averages, PointAverage
+from sphflume.post.series import Series
+
+TRENCH = [[0.0, 0.0], [0.4, 0.0], [0.55, -0.05], [0.85, -0.05], [1.0, 0.0], [1.4, 0.0]]
+
+
+def test_point_average_counts_only_wet_samples():
+    """Two samples, a point dry in one: its mean is the wet sample's; a point wet in
+    fewer than half the samples is not reported; p's standard deviation over time."""
+    a = PointAverage(np.zeros((3, 2)))
+    a.add(np.array([[1.0, 0, 10], [2, 0, 20], [3, 0, 30]]), np.array([True, True, False]))
+    a.add(np.array([[3.0, 0, 30], [9, 0, 99], [np.nan, 0, 0]]), np.array([True, False, True]))
+    m = a.mean()
+    assert m["u"][0] == 2.0 and m["u"][1] == 2.0 and np.isnan(m["u"][2])
+    assert m["p_std"][0] == pytest.approx(10.0) and m["p_std"][1] == 0.0
+    np.testing.assert_array_equal(m["wet_fraction"], [1.0, 0.5, 0.0])
+
+
+def _still(case, u=None):
+    """The case's particles, the fluid moving at u(x, y) (default: at rest)."""
+    parts, geo = build(case)
+    if u is not None:
+        f = parts.kind == FLUID
+        parts.vel[f, 0] = u(parts.pos[f, 0], parts.pos[f, 1])
+    return parts, geo
+
+
+def _sample(avg, parts, values):
+    avg.add(parts.kind, parts.pos, lambda pts: values(pts))
+
+
+def test_sections_reach_the_local_surface_and_name_their_reference(channel_case):
+    """Over a trench the section in its middle reports the whole water column (bed -0.05 m
+    to the surface 0.1 m: 15 rows of 0.01 m, the surface found to half a spacing) and no
+    uniform-flow reference; the section upstream of the trench keeps eq. (20)."""
+    c = channel_case({"flume": {"bed": TRENCH, "slope": 1e-3, "length": 1.4},
+                      "output": {"section": 0.7, "sections": [0.2]}})
+    parts, geo = _still(c)
+    avg = Averages(c, geo)
+    _sample(avg, parts, lambda pts: np.column_stack([pts[:, 1], 0 * pts[:, 0], pts[:, 0]]))
+    (floor, s_floor), (up, s_up) = sections.section_profiles(c, geo, avg)
+    assert s_floor["x_m"] == 0.7 and s_floor["bed_m"] == -0.05 and s_floor["reference"] is None
+    assert s_floor["depth_m"] == pytest.approx(0.15, abs=1e-9)
+    np.testing.assert_allclose(floor["y"], (np.arange(15) + 0.5) * 0.01)
+    np.testing.assert_allclose(floor["u"], floor["elevation"], atol=1e-9)  # u = y, MLS exact
+    assert s_up["reference"] == "eq. (20)" and up["y"].size == 10 and "u_ref" in up
+    assert not sections.uniform_bed(c, geo, 0.39) and sections.uniform_bed(c, geo, 0.3)
+
+
+def test_separation_is_the_longest_reversed_stretch_along_the_bed(channel_case):
+    """A near-bed u < 0 from x = 0.55 to 0.75 m (and a speck of reversed flow at 0.2 m,
+    shorter than 2 h) gives separation 0.55, reattachment 0.75 to a spacing."""
+    c = channel_case({"flume": {"bed": TRENCH, "slope": 1e-3, "length": 1.4}})
+    parts, geo = _still(c)
+    avg = Averages(c, geo)
+
+    def u(pts):
+        x = pts[:, 0]
+        back = ((x > 0.55) & (x < 0.75)) | ((x > 0.2) & (x < 0.205))
+        return np.column_stack([np.where(back, -0.1, 0.3), 0 * x, 0 * x])
+    _sample(avg, parts, u)
+    sep = sections.separation(c, avg)
+    assert sep["separation_x_m"] == pytest.approx(0.555, abs=0.01)
+    assert sep["reattachment_x_m"] == pytest.approx(0.745, abs=0.01)
+    assert sep["recirculation_length_m"] == pytest.approx(0.19, abs=0.02)
+    avg2 = Averages(c, geo)
+    _sample(avg2, parts, lambda pts: np.column_stack([0.3 + 0 * pts[:, 0], 0 * pts[:, 0], 0 * pts[:, 0]]))
+    assert sections.separation(c, avg2) is None
+
+
+def test_inflow_pressure_of_still_water_is_hydrostatic(channel_case):
+    """The initial state's hydrostatic pressure, interpolated onto the inflow line: L2
+    within 1% of rho g (eta - y) and no noise over identical samples."""
+    c = channel_case()
+    parts, geo = _still(c)
+    avg = Averages(c, geo)
+    from sphflume.post.interpolation import interpolate
+    f = parts.kind == FLUID
+    vol = np.full(f.sum(), c.numerics.dx ** 2)
+    vals = np.column_stack([parts.vel[f], parts.p[f]])
+    for _ in range(2):
+        _sample(avg, parts, lambda pts: interpolate(parts.pos[f], vol, vals, pts, c.h, "mls"))
+    s, table = sections.inflow_pressure(c, avg)
+    assert s["l2_error"] < 0.01 and s["noise"] < 1e-9
+    assert s["depth_m"] == pytest.approx(geo.depth, abs=1e-9)
+
+
+def test_discharge_and_water_level_of_a_uniform_stream(channel_case):
+    """A flume full at depth d moving at U: eta = d in every column and q = U d to the
+    particles' lattice (columns of whole particles)."""
+    c = channel_case()
+    parts, geo = _still(c, lambda x, y: 0.2 + 0 * x)
+    sampler = SimpleNamespace(interpolate=None)
+    rows = Series(c, geo, sampler).level_rows(0.0, parts)
+    eta = np.array([r["eta"] for r in rows])
+    q = np.array([r["q"] for r in rows])
+    np.testing.assert_allclose(eta, geo.depth, atol=1e-12)
+    np.testing.assert_allclose(q[:-1], 0.2 * geo.depth, rtol=1e-9)
