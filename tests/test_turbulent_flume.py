@@ -103,3 +103,38 @@ def test_mixing_length_carries_the_uniform_flow_stress(budgets):
     core = slice(2, -2)
     assert b["sps"][core].sum() > 5 * abs(b["reynolds"][core].sum())
     assert b["sps"][core].sum() > 20 * b["viscous"][core].sum()
+
+
+@pytest.fixture(scope="module")
+def beds(tmp_path_factory):
+    """cases/loglaw-d010.toml (mixing length, mirror bed, log-law wall function, the law
+    of the wall fed and started) at dx = 0.0125, 1 m, 2 s, on a smooth bed and on a fully
+    rough one (k_s = 5 mm, k_s+ = 124): (case, summary, y, u) each."""
+    import numpy as np
+    from sphflume.runner import run
+    out = {}
+    for ks in (0.0, 0.005):
+        d = tmp_path_factory.mktemp(f"ks{ks}")
+        c = C.load(ROOT / "cases" / "loglaw-d010.toml",
+                   [f"numerics.dx={DX}", "flume.length=1.0", "output.section=0.8", "run.t_end=2",
+                    "output.average_window=1", "output.interval=0.5", "output.vtu=false",
+                    f"bed.roughness={ks}"])
+        s = run(c, d, quiet=True)
+        p = np.genfromtxt(d / "profile.csv", delimiter=",", names=True)
+        out[ks] = (c, s, p["y_m"], p["u_m_per_s"])
+    return out
+
+
+def test_a_rough_bed_holds_the_rough_law_of_the_wall(beds):
+    """Over the rough bed the section (x = 0.8 m, 1-2 s) keeps the rough law
+    u* ln(30 y/k_s)/kappa it was fed (measured L2 2.0%; 41% from the smooth law), the
+    smooth bed the smooth law (1.4%; 63% from the rough law): the wall function's stress,
+    the mixing length's undamped rough wall and the inflow all follow bed.roughness."""
+    from sphflume.hydraulics import log_law_profile
+    from sphflume.post.profiles import profile_errors
+    for ks, other in ((0.005, 0.0), (0.0, 0.005)):
+        c, s, y, u = beds[ks]
+        assert s["particles_lost"] == 0 and s["particle_balance"] == 0
+        assert s["profile_l2_error_log_law"] < 0.04
+        assert profile_errors(u, log_law_profile(y, c.u_star, c.fluid.nu, other))[0] > 0.3
+    assert beds[0.005][0].flow.feed_velocity < 0.65 * beds[0.0][0].flow.feed_velocity
