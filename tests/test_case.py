@@ -51,6 +51,10 @@ def test_overrides():
     ("bed.roughness=0.01", "bed.roughness"),  # needs the log-law wall function
     ("bed.roughness=-0.01", "bed.roughness"),
     ("numerics.reorder_every=-1", "numerics.reorder_every"),
+    ("output.sections=[1.0, 9.0]", "output.sections"),  # past the outflow
+    ("output.sections=1.0", "output.sections"),  # not a list
+    ("output.probes=[[1.0, -0.01]]", "output.probes"),  # below the bed
+    ("output.probes=[[-1.0, 0.05]]", "output.probes"),  # upstream of the inflow
 ])
 def test_bad_values_name_the_field(override, key):
     with pytest.raises(C.CaseError) as e:

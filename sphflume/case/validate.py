@@ -6,6 +6,8 @@ import math
 import tomllib
 from pathlib import Path
 
+import numpy as np
+
 from ..hydraulics import log_law_mean
 from .fields import SECTIONS
 from .model import Case
@@ -185,9 +187,14 @@ def _output_times(c, length, remarks):
         if not 0 < x < length:
             raise CaseError("output.sections", x, f"must lie inside the flume, 0 < x < {length:g} m")
     x_hi = length + (c.outflow.buffer or 0.0) if c.flume.type == "channel" else length
+    bed = c.flume.bed or [[0.0, 0.0], [1.0, 0.0]]
     for pt in o.probes:
         if not 0 <= pt[0] <= x_hi:
             raise CaseError("output.probes", pt, f"must lie inside the flume, 0 <= x <= {x_hi:g} m")
+        yb = float(np.interp(pt[0], [p[0] for p in bed], [p[1] for p in bed]))
+        if pt[1] <= yb:
+            raise CaseError("output.probes", pt, f"must lie above the bed (at x = {pt[0]:g} m "
+                            f"the bed is at y = {yb:g} m)")
     return dict(section=float(section), sections=sections,
                 average_window=float(_clamped(c, "output.average_window", window, remarks)),
                 interval=_clamped(c, "output.interval", o.interval, remarks),
