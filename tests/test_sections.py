@@ -59,6 +59,31 @@ def test_sections_reach_the_local_surface_and_name_their_reference(channel_case)
     assert not sections.uniform_bed(c, geo, 0.39) and sections.uniform_bed(c, geo, 0.3)
 
 
+def test_sections_against_measured_profiles(channel_case, tmp_path):
+    """output.reference: measured points within dx of a section are compared at their
+    elevations (u = elevation measured, u = elevation computed: L2 0; a 10% offset: 0.1);
+    a file without the columns is refused naming the field."""
+    import pandas as pd
+    from sphflume import case as C
+    z = np.linspace(-0.04, 0.09, 8)
+    for scale, l2 in ((1.0, 0.0), (1.1, 0.1)):
+        f = tmp_path / "measured.csv"
+        pd.DataFrame(dict(x_m=0.7, elevation_m=z, u_m_per_s=z / scale)).to_csv(f, index=False)
+        c = channel_case({"flume": {"bed": TRENCH, "slope": 1e-3, "length": 1.4},
+                          "output": {"section": 0.7, "reference": str(f)}})
+        parts, geo = _still(c)
+        avg = Averages(c, geo)
+        _sample(avg, parts, lambda pts: np.column_stack([pts[:, 1], 0 * pts[:, 0], pts[:, 0]]))
+        (_, s), = sections.section_profiles(c, geo, avg)
+        assert s["measured_points_inside"] == 8
+        assert s["l2_error_measured"] == pytest.approx(l2, abs=1e-5)
+    (tmp_path / "bad.csv").write_text("x,y\n1,2\n")
+    with pytest.raises(C.CaseError, match="missing: x_m") as e:
+        channel_case({"output": {"reference": str(tmp_path / "bad.csv")}})
+        C.measured_profiles(str(tmp_path / "bad.csv"))
+    assert e.value.key == "output.reference"
+
+
 def test_separation_is_the_longest_reversed_stretch_along_the_bed(channel_case):
     """A near-bed u < 0 from x = 0.55 to 0.75 m (and a speck of reversed flow at 0.2 m,
     shorter than 2 h) gives separation 0.55, reattachment 0.75 to a spacing."""

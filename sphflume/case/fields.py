@@ -252,6 +252,9 @@ class Output:
                        "time-averaged profile from the local bed to the averaged free surface "
                        "(sections/, summary.json); output.section is always one of them", "m",
                        kind="xs")
+    reference: str = F("", "CSV of measured velocities the sections are compared with "
+                       "(columns x_m, elevation_m, u_m_per_s; a section takes the rows within "
+                       "dx of its x), a path relative to the case file; '' = none")
     probes: list = F([], "points [[x, y], ...] whose u, v, p are written at every "
                      "output.interval (probes.csv)", "m", kind=list)
     average_window: float | None = F(None, "time window at the end of the run over which the "

@@ -321,7 +321,38 @@ def load(path, overrides=()):
         raise CaseError("case file", str(path), f"is not valid TOML ({e})") from None
     data = apply_overrides(data, override_strings(overrides))
     data.setdefault("case", {}).setdefault("name", p.stem)
-    return from_dict(data)
+    ref = data.get("output", {}).get("reference")
+    if isinstance(ref, str) and ref:  # relative to the case file, kept absolute
+        data["output"]["reference"] = str((p.parent / ref).resolve())
+    c = from_dict(data)
+    if c.output.reference:
+        measured_profiles(c.output.reference)  # a bad file is refused before the run
+    return c
+
+
+MEASURED_COLUMNS = ("x_m", "elevation_m", "u_m_per_s")
+
+
+def measured_profiles(path):
+    """The measured velocities of output.reference as a DataFrame, or a CaseError that
+    names the file and what is wrong."""
+    import pandas as pd
+    try:
+        data = pd.read_csv(path)
+    except (OSError, ValueError) as e:
+        raise CaseError("output.reference", path, f"cannot be read as CSV ({e})") from None
+    missing = [k for k in MEASURED_COLUMNS if k not in data.columns]
+    if missing or len(data) == 0:
+        raise CaseError("output.reference", path, "must hold the columns " + ", ".join(
+            MEASURED_COLUMNS) + (f" (missing: {', '.join(missing)})" if missing else " and rows"))
+    try:
+        finite = np.isfinite(data[list(MEASURED_COLUMNS)].to_numpy(float)).all()
+    except ValueError:
+        finite = False
+    if not finite:
+        raise CaseError("output.reference", path, "must hold finite numbers only in "
+                        + ", ".join(MEASURED_COLUMNS))
+    return data
 
 
 def warnings_for(c):

@@ -93,6 +93,9 @@ def plot_sections(path, profiles, title):
         ax.plot(cols["u"], cols["elevation"], "o-", ms=3, label="sphflume")
         if "u_ref" in cols:
             ax.plot(cols["u_ref"], cols["elevation"], "k-", label=meta["reference"])
+        if "measured" in meta:
+            ax.plot(meta["measured"]["u"], meta["measured"]["elevation"], "ks", ms=4, mfc="none",
+                    label=f"measured, L2 = {meta['l2_error_measured']:.3f}")
         ax.axhline(meta["bed_m"], color="0.3", lw=2)
         ax.axhline(meta["bed_m"] + meta["depth_m"], color="tab:blue", lw=0.8, ls=":",
                    label="averaged surface")

@@ -94,6 +94,10 @@ def stress_budget(run_dir, t0=None, reach=0.5, case=None, geometry=None):
         d = Path(run_dir)
     x1 = case.output.section
     x0 = max(x1 - reach, 0.0)
+    if not uniform_bed(case, geometry, x1):
+        raise ValueError(f"{d}: the bed from the inflow to the section x = {x1:g} m is not the "
+                         "uniform channel's flat bed, and the budget measures a uniform flow's "
+                         "g S0 (d - y)")
     files = []
     for f in sorted((d / "snapshots").glob("step_*.npz")):
         with np.load(f) as s:

@@ -4,6 +4,7 @@ along the bed, and the inflow region's pressure against hydrostatic (Fig. A4).""
 
 import numpy as np
 
+from ..case import measured_profiles
 from ..hydraulics import hydrostatic
 from .profiles import profile_errors
 from .sampler import reference_profile
@@ -24,6 +25,7 @@ def section_profiles(case, geometry, averages):
     u, v, p, p's standard deviation over time, wet fraction and, over the uniform
     channel's bed, the reference) and its summary numbers."""
     out = []
+    measured = measured_profiles(case.output.reference) if case.output.reference else None
     for x, bed, y, avg in averages.sections:
         m = avg.mean()
         depth = averages.eta_at(x) - bed
@@ -38,8 +40,27 @@ def section_profiles(case, geometry, averages):
             cols["u_ref"] = ref
             s["reference"] = "eq. (21), m = 6" if case.turbulent else "eq. (20)"
             s["l2_error"] = round(profile_errors(cols["u"], ref)[0], 5)
+        if measured is not None and keep.any():
+            s.update(_against_measured(measured, x, case.numerics.dx, cols))
         out.append((cols, s))
     return out
+
+
+def _against_measured(measured, x, dx, cols):
+    """The measured points within dx of the section, and the computed profile's relative
+    L2 error at their elevations (linear interpolation between the reported heights)."""
+    rows = measured[np.abs(measured["x_m"] - x) <= dx]
+    if rows.empty:
+        return {}
+    z, u = rows["elevation_m"].to_numpy(float), rows["u_m_per_s"].to_numpy(float)
+    inside = (z >= cols["elevation"][0]) & (z <= cols["elevation"][-1])
+    if not inside.any():
+        return dict(measured_points=int(len(rows)), measured_points_inside=0)
+    u_c = np.interp(z[inside], cols["elevation"], cols["u"])
+    return dict(measured=dict(elevation=z.tolist(), u=u.tolist()),
+                measured_points=int(len(rows)), measured_points_inside=int(inside.sum()),
+                l2_error_measured=round(float(np.sqrt(((u_c - u[inside]) ** 2).sum()
+                                                      / (u[inside] ** 2).sum())), 5))
 
 
 def separation(case, averages):

@@ -123,7 +123,7 @@ def _averages(case, sim, averages, out):
     (out / "sections").mkdir(exist_ok=True)
     for cols, meta in profiles:
         output.write_csv(out / "sections" / f"x_{meta['x_m']:.3f}.csv", cols)
-    s["sections"] = [meta for _, meta in profiles]
+    s["sections"] = [{k: v for k, v in meta.items() if k != "measured"} for _, meta in profiles]
     if not uniform_bed(case, geo, case.output.section) and len(profiles[0][0]["y"]):
         cols = profiles[0][0]
         output.write_csv(out / "profile.csv", cols)
