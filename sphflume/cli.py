@@ -29,9 +29,9 @@ def _extend(d, t_end):
     except CaseError as e:
         return f"--t-end: {e}"
     try:
-        t = checkpoint.time_of(d / "checkpoint.npz")
-    except (OSError, ValueError, KeyError) as e:
-        return f"resume = {str(d)!r}: unreadable checkpoint ({e})"
+        t = checkpoint.latest(d)[1]
+    except checkpoint.CheckpointError as e:
+        return f"resume = {str(d)!r}: no usable checkpoint ({e})"
     if t_end <= t + 1e-9:
         return (f"--t-end = {t_end} s: the run's checkpoint is already at t = {t:.4g} s; "
                 "allowed: a later time")
@@ -136,7 +136,8 @@ def _prepare_resume(args):
     there is nothing to run (bad folder, bad --t-end, a finished run), else None."""
     from pathlib import Path
     d = Path(args.dir)
-    if not (d / "checkpoint.npz").is_file() or not (d / "case.toml").is_file():
+    ckpts = [d / n for n in ("checkpoint.npz", "checkpoint.prev.npz")]
+    if not any(c.is_file() for c in ckpts) or not (d / "case.toml").is_file():
         print(f"sphflume: bad input: resume = {args.dir!r}: not a run folder with a "
               "checkpoint (needs case.toml and checkpoint.npz)", file=sys.stderr)
         return 2
@@ -163,6 +164,8 @@ def _run(case, args):
     """`run` and `resume`: the run (through the Python interface), its end message and
     its exit code."""
     from .api import run
+    from .io.checkpoint import CheckpointError
+    from .io.run_lock import FolderBusy
     from .runner import OutputExists, RestartError
     if args.restart_from is not None:
         from pathlib import Path
@@ -173,8 +176,11 @@ def _run(case, args):
     try:
         summary = run(case, args.out, quiet=args.quiet, resume=args.cmd == "resume",
                       force=args.force, restart_from=args.restart_from).summary
-    except (OutputExists, RestartError) as e:
+    except (OutputExists, RestartError, CheckpointError) as e:
         print(f"sphflume: bad input: {e}", file=sys.stderr)
+        return 2
+    except FolderBusy as e:
+        print(f"sphflume: {e}", file=sys.stderr)
         return 2
     _report(summary)
     status = summary["status"]
@@ -188,10 +194,8 @@ def _report(summary):
     """The end message: where the results are, and the profile's error."""
     from pathlib import Path
     out = summary["output_dir"]
-    names = ("summary.json", "profile.csv", "profile.png", "particles.png", "particles.pvd",
-             "sections.png", "flow_field.png", "inflow_pressure.png", "probes.csv",
-             "water_level.csv")
-    written = ", ".join(n for n in names if (Path(out) / n).is_file())
+    # the files this run wrote, complete (summary.json's own list), that are still there
+    written = ", ".join(n for n in summary.get("files_written", []) if (Path(out) / n).exists())
     print(f"sphflume: {summary['status']} after {summary['steps']} steps, "
           f"t = {summary['t_end_s']:.3f} s, wall {summary['wall_time_s']:.1f} s; results in "
           f"{out}/ ({written})")

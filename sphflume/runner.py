@@ -14,6 +14,7 @@ import tomli_w
 from . import __version__
 from .case import warnings_for
 from .io import checkpoint, output
+from .io.run_lock import FolderLock
 from .io.run_log import Progress, RunLog
 from .post.profiles import profile_errors
 from .post.sampler import ProfileSampler, reference_profile
@@ -39,9 +40,10 @@ class RestartError(ValueError):
     """A --restart-from checkpoint that does not fit the case."""
 
 
-OUTPUTS = ("summary.json", "checkpoint.npz", "history.csv", "particles.pvd", "profile.csv", "run.log",
-           "profile.png", "particles.png", "probes.csv", "water_level.csv", "sections.png",
-           "flow_field.png", "flow_field.npz", "inflow_pressure.csv", "inflow_pressure.png")
+OUTPUTS = ("summary.json", "checkpoint.npz", "checkpoint.prev.npz", "history.csv", "particles.pvd",
+           "profile.csv", "run.log", "profile.png", "particles.png", "probes.csv",
+           "water_level.csv", "sections.png", "flow_field.png", "flow_field.npz",
+           "inflow_pressure.csv", "inflow_pressure.png", "stress_budget.csv")
 
 
 def prepare_folder(case, out_dir, resume, force):
@@ -49,7 +51,7 @@ def prepare_folder(case, out_dir, resume, force):
     unless force (then its files are cleared); temporaries of a killed write removed."""
     out = Path(out_dir or Path("results") / case.case.name)
     if not resume:
-        if (out / "summary.json").exists() or (out / "checkpoint.npz").exists():
+        if any((out / n).exists() for n in ("summary.json", checkpoint.NAME, checkpoint.PREVIOUS)):
             if not force:
                 raise OutputExists(f"{out}/ holds the results of another run: choose another "
                                    f"--out, continue it with `sphflume resume {out}`, or pass "
@@ -109,10 +111,15 @@ class Runner:
         self.st = dict(pvd=[], history=[], probes=[], levels=[], next_out=0.0, n_out=0, particle_steps=0,
                        wall_before=0.0, next_ckpt=0.0, resumed=0)
         self.t0 = time.perf_counter()
+        self.key = checkpoint.case_key(case, self.sim)
+        self.started = time.time()  # files older than this were not written by this run
 
-    def start(self, resume, restart):
+    def start(self, resume, restart, log):
         if resume:
-            self.st = checkpoint.load(self.out / "checkpoint.npz", self.sim)
+            path, t, problems = checkpoint.latest(self.out)
+            for p in problems:
+                log.line(f"warning: {p}; resuming from {path.name} (t = {t:.6g} s)", echo=True)
+            self.st = checkpoint.load(path, self.sim, self.key)
             self.st["resumed"] += 1
             self.sampler.restore(self.st["sampler"])
         elif restart is not None:
@@ -166,7 +173,7 @@ class Runner:
         wall = self.wall()
         self.st["wall_before"] = wall
         self.t0 = time.perf_counter()
-        checkpoint.save(self.out / "checkpoint.npz", self.sim, self.st)
+        checkpoint.save(self.out / checkpoint.NAME, self.sim, self.st, self.key)
 
     def outputs_due(self):
         """Snapshot (or history line) and checkpoint on their cadences of simulated time."""
@@ -212,15 +219,29 @@ class Runner:
             except Exception:  # a state that cannot be written is reported anyway
                 pass
         s = self.summary
-        s.update(summarise(self.case, sim, self.sampler, self.out, self.st["wall_before"],
-                           self.st["particle_steps"]))
+        try:
+            s.update(summarise(self.case, sim, self.sampler, self.out, self.st["wall_before"],
+                               self.st["particle_steps"]))
+        except OSError as e:  # a full disk: the summary says what could not be written
+            status, reason = "failed", "; ".join(filter(None, [reason, f"outputs: {e}"]))
         s.update(status=status, state_digest=checkpoint.state_digest(sim.parts),
                  resumed=self.st["resumed"])
         if reason:
             s["reason"] = reason
         s.update({k: float(f"{v:.10g}") for k, v in s.items() if isinstance(v, float)})
+        s["files_written"] = self.files_written()
         output.write_json(self.out / "summary.json", s)
         return s
+
+    def files_written(self):
+        """The run folder's result files that this run (or resume) wrote, complete (each
+        is renamed into place whole), with summary.json, written last."""
+        def fresh(f):
+            return f.is_file() and f.stat().st_mtime >= self.started - 0.01
+        have = [n for n in OUTPUTS if n != "summary.json" and fresh(self.out / n)]
+        have += [f"{d}/" for d in ("sections", "vtu", "snapshots")
+                 if any(fresh(f) for f in (self.out / d).glob("*"))]
+        return ["summary.json"] + have
 
 
 def run(case, out_dir=None, quiet=False, progress=True, resume=False, force=False,
@@ -229,7 +250,13 @@ def run(case, out_dir=None, quiet=False, progress=True, resume=False, force=Fals
     or, restart = a checkpoint.npz of another run, start from that run's flow state with
     this case's settings, e.g. another dt); returns the summary dict."""
     _threads(case.run.threads)
-    out = prepare_folder(case, out_dir, resume, force)
+    out = Path(out_dir or Path("results") / case.case.name)
+    with FolderLock(out):
+        return _run_locked(case, out, quiet, progress, resume, force, restart)
+
+
+def _run_locked(case, out, quiet, progress, resume, force, restart):
+    out = prepare_folder(case, out, resume, force)
     log = RunLog(out / "run.log")
     log.line(f"sphflume {__version__}: {'resume' if resume else 'run'} of {case.case.name} "
              f"to t = {case.run.t_end:g} s into {out}/")
@@ -237,7 +264,7 @@ def run(case, out_dir=None, quiet=False, progress=True, resume=False, force=Fals
         log.line(f"warning: {w}", echo=True)
     progress = Progress(log, case.run.t_end, progress and not quiet)
     runner = Runner(case, out)
-    runner.start(resume, restart)
+    runner.start(resume, restart, log)
     try:
         status, reason = runner.loop(progress)
     finally:
@@ -257,7 +284,7 @@ def _restart(sim, path, case, st):
     try:
         checkpoint.load(path, sim)
     except (OSError, ValueError, KeyError) as e:
-        raise RestartError(f"--restart-from = {str(path)!r}: not a sphflume checkpoint ({e})") from None
+        raise RestartError(f"--restart-from = {str(path)!r}: not a usable checkpoint ({e})") from None
     if sim.parts.n_boundary != n_boundary:
         raise RestartError(f"--restart-from = {str(path)!r}: its geometry ({sim.parts.n_boundary} "
                            f"boundary particles) is not this case's ({n_boundary}): flume, bed, "

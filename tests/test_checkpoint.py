@@ -229,7 +229,7 @@ def test_a_checkpoint_of_another_format_is_refused(tmp_path):
     from sphflume.io import checkpoint
     path = tmp_path / "checkpoint.npz"
     np.savez(path, meta=np.array(js.dumps(dict(format=1, sim={"t": 1.0}))))
-    with pytest.raises(ValueError, match="format 1 is not 2"):
+    with pytest.raises(ValueError, match="format 1 is not 3"):
         checkpoint.time_of(path)
 
 

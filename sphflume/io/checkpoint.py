@@ -1,22 +1,35 @@
 """Checkpoints: the full state of a run, so that `sphflume resume DIR` continues it
 and finishes exactly as the uninterrupted run would (same machine, same threads).
 
-One file, `checkpoint.npz`, written atomically (a kill leaves the previous complete
-one). Every stateful component of the Simulation (Simulation.components: particles,
-PPE solver, bed, inflow, outflow, turbulence model) gives its own state() and takes it
-back by set_state(): arrays are stored as `component.key` entries, everything else,
-with the Simulation's scalars and the runner's state, as one JSON string.
+Every stateful component of the Simulation (Simulation.components: particles, PPE
+solver, bed, inflow, outflow, turbulence model) gives its own state() and takes it back
+by set_state(): arrays are stored as `component.key` entries, everything else, with the
+Simulation's scalars and the runner's state, as one JSON string.
+
+A checkpoint carries the SHA-256 of its own contents (`digest`), checked on load, and
+the key of the case it belongs to. They are kept in pairs: `checkpoint.npz` is written
+to a temporary and, once complete, the one it replaces becomes `checkpoint.prev.npz`;
+a damaged newest checkpoint is named and the previous one used (load_latest).
 """
 
 import hashlib
 import io
 import json
+import zipfile
+import zlib
+from pathlib import Path
 
 import numpy as np
 
 from . import output
 
-FORMAT = 2
+FORMAT = 3
+NAME, PREVIOUS = "checkpoint.npz", "checkpoint.prev.npz"
+
+
+class CheckpointError(ValueError):
+    """A checkpoint that cannot be used: damaged, of another format or of another case;
+    the message is one line naming the file."""
 
 
 def _split(state):
@@ -25,42 +38,89 @@ def _split(state):
     return arrays, {k: v for k, v in state.items() if k not in arrays}
 
 
-def save(path, sim, runner_state):
-    """Write the checkpoint atomically; runner_state must be JSON-serialisable."""
-    meta = dict(format=FORMAT, sim=sim.state(), runner=runner_state, components={})
+def _digest(meta_text, arrays):
+    """SHA-256 over the JSON text and every array's name, dtype, shape and bytes."""
+    h = hashlib.sha256(meta_text.encode())
+    for k in sorted(arrays):
+        a = np.ascontiguousarray(arrays[k])
+        h.update(f"{k}|{a.dtype.str}|{a.shape}".encode())
+        h.update(a.tobytes())
+    return h.hexdigest()
+
+
+def case_key(case, sim):
+    """What a checkpoint must share with the case that resumes it: the flume, the bed,
+    the depth, the resolution, and the particles that build them."""
+    fl = case.flume
+    return dict(name=case.case.name, type=fl.type, length=fl.length, bed=fl.bed,
+                bed_treatment=case.bed.treatment, depth=case.flow.depth, dx=case.numerics.dx,
+                n_boundary=int(sim.parts.n_boundary))
+
+
+def save(path, sim, runner_state, key=None):
+    """Write the checkpoint (with its digest and case key) to a temporary; once complete,
+    the checkpoint it replaces is kept as checkpoint.prev.npz beside it."""
+    meta = dict(format=FORMAT, sim=sim.state(), runner=runner_state, components={}, case=key)
     arrays = {}
     for name, comp in sim.components().items():
         arr, rest = _split(comp.state())
         arrays.update({f"{name}.{k}": v for k, v in arr.items()})
         meta["components"][name] = rest
+    text = json.dumps(meta)
 
     def w(p):
         buf = io.BytesIO()
-        np.savez(buf, meta=np.array(json.dumps(meta)), **arrays)
+        np.savez(buf, meta=np.array(text), digest=np.array(_digest(text, arrays)), **arrays)
         with open(p, "wb") as fh:
             fh.write(buf.getvalue())
-    output.atomic_write(path, w, ".npz")
+    path = Path(path)
+    output.atomic_write(path, w, ".npz", keep_previous=path.with_name(PREVIOUS))
 
 
-def _meta(z):
-    meta = json.loads(str(z["meta"]))
+def _read(path):
+    """(meta, arrays) of a checkpoint file, verified; CheckpointError otherwise."""
+    path = Path(path)
+    try:
+        with np.load(path, allow_pickle=False) as z:
+            files = set(z.files)
+            if "meta" not in files:
+                raise CheckpointError(f"{path}: not a sphflume checkpoint (no meta entry)")
+            text = str(z["meta"])
+            arrays = {k: z[k].copy() for k in files - {"meta", "digest"}}
+            digest = str(z["digest"]) if "digest" in files else None
+    except CheckpointError:
+        raise
+    except FileNotFoundError:
+        raise CheckpointError(f"{path}: no such file") from None
+    except (OSError, ValueError, EOFError, KeyError, zipfile.BadZipFile, zlib.error) as e:
+        raise CheckpointError(f"{path}: damaged, cannot be read ({type(e).__name__}: {e})") from None
+    try:
+        meta = json.loads(text)
+    except ValueError:
+        raise CheckpointError(f"{path}: damaged (its meta entry is not JSON)") from None
     if meta.get("format") != FORMAT:
-        raise ValueError(f"checkpoint format {meta.get('format')} is not {FORMAT} (written by "
-                         "another version of sphflume)")
-    return meta
+        raise CheckpointError(f"{path}: checkpoint format {meta.get('format')} is not {FORMAT} "
+                              "(written by another version of sphflume)")
+    if digest != _digest(text, arrays):
+        raise CheckpointError(f"{path}: damaged (its contents do not match its digest)")
+    return meta, arrays
 
 
 def time_of(path):
-    """Simulated time (s) of the state a checkpoint holds."""
-    with np.load(path, allow_pickle=False) as z:
-        return float(_meta(z)["sim"]["t"])
+    """Simulated time (s) of the state a checkpoint holds (verified)."""
+    return float(_read(path)[0]["sim"]["t"])
 
 
-def load(path, sim):
-    """Restore a Simulation built from the same case; returns the runner state."""
-    with np.load(path, allow_pickle=False) as z:
-        meta = _meta(z)
-        arrays = {k: z[k].copy() for k in z.files if k != "meta"}
+def load(path, sim, key=None):
+    """Restore a Simulation built from the same case; returns the runner state. With
+    key (case_key of the resuming case), a checkpoint of another case is refused."""
+    meta, arrays = _read(path)
+    if key is not None and meta.get("case") is not None:
+        diff = [k for k in key if k != "name" and meta["case"].get(k) != key[k]]
+        if diff:
+            k = diff[0]
+            raise CheckpointError(f"{path}: a checkpoint of another case ({k} = "
+                                  f"{meta['case'].get(k)!r} there, {key[k]!r} here)")
     for name, comp in sim.components().items():
         s = dict(meta["components"][name])
         prefix = name + "."
@@ -68,6 +128,18 @@ def load(path, sim):
         comp.set_state(s)
     sim.set_state(meta["sim"])
     return meta["runner"]
+
+
+def latest(folder):
+    """(path, time, [problems]) of the newest good checkpoint in a run folder:
+    checkpoint.npz, else checkpoint.prev.npz; CheckpointError naming both if neither."""
+    folder, problems = Path(folder), []
+    for name in (NAME, PREVIOUS):
+        try:
+            return folder / name, time_of(folder / name), problems
+        except CheckpointError as e:
+            problems.append(str(e))
+    raise CheckpointError("; ".join(problems))
 
 
 def state_digest(parts):

@@ -21,8 +21,10 @@ def _file_mode():
 FILE_MODE = _file_mode()
 
 
-def atomic_write(path, writer, suffix=""):
-    """Call writer(tmp_path), then rename tmp_path onto path (with the umask's mode)."""
+def atomic_write(path, writer, suffix="", keep_previous=None):
+    """Call writer(tmp_path), then rename tmp_path onto path (with the umask's mode);
+    keep_previous: a path the file being replaced is renamed to first (a pair of
+    complete files: a kill between the two renames leaves the previous one)."""
     path = Path(path)
     # hidden and ending in .tmp: a temporary left by a kill never looks like an output
     # (readers, globs for *.npz / *.vtu); the writers are given their format explicitly
@@ -31,6 +33,8 @@ def atomic_write(path, writer, suffix=""):
     try:
         writer(tmp)
         os.chmod(tmp, FILE_MODE)
+        if keep_previous is not None and path.exists():
+            os.replace(path, keep_previous)
         os.replace(tmp, path)
     except BaseException:
         if os.path.exists(tmp):
