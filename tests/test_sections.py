@@ -2,6 +2,7 @@
 from the local bed to the averaged surface, separation and reattachment, the inflow
 pressure line, and the series of water level, discharge and probes."""
 
+from pathlib import Path
 from types import SimpleNamespace
 
 import numpy as np
@@ -133,3 +134,34 @@ def test_discharge_and_water_level_of_a_uniform_stream(channel_case):
     q = np.array([r["q"] for r in rows])
     np.testing.assert_allclose(eta, geo.depth, atol=1e-12)
     np.testing.assert_allclose(q[:-1], 0.2 * geo.depth, rtol=1e-9)
+
+
+@pytest.fixture(scope="module")
+def coarse_trench(tmp_path_factory):
+    """cases/trench-1in3.toml at dx = 0.02 (12 rows upstream) on a shortened reach (1.5 m
+    before the trench, 1 m after), 10 s, averaged over the last 5 s."""
+    from sphflume import case as C
+    from sphflume.runner import run
+    root = Path(__file__).resolve().parents[1]
+    c = C.load(root / "cases" / "trench-1in3.toml", [
+        "numerics.dx=0.02", "flume.bed=[[0.0, 0.0], [1.5, 0.0], [2.025, -0.175], "
+        "[6.025, -0.175], [6.55, 0.0], [7.55, 0.0]]", "output.section=4.025",
+        "output.sections=[]", "run.t_end=10", "output.average_window=5", "output.vtu=false"])
+    return run(c, tmp_path_factory.mktemp("trench"), quiet=True)
+
+
+def test_the_steep_trench_separates_and_the_inflow_stays_hydrostatic(coarse_trench):
+    """Over the 1:3 slope the averaged near-bed flow reverses between the lip (x = 1.5 m)
+    and the floor's first metre (measured: 1.95-2.07 m, u down to -0.017 m/s); the inflow
+    region's pressure is hydrostatic within 3% (measured L2 0.93%, noise 1.5% of the bed's
+    hydrostatic pressure); nothing lost."""
+    s = coarse_trench
+    assert s["status"] == "finished" and s["particles_lost"] == 0 and s["particle_balance"] == 0
+    rec = s["recirculation"]
+    assert rec is not None and 1.5 <= rec["separation_x_m"] < rec["reattachment_x_m"] < 3.0
+    assert rec["min_near_bed_u_m_per_s"] < 0
+    assert s["inflow_pressure"]["l2_error"] < 0.03 and s["inflow_pressure"]["noise"] < 0.03
+    (floor,) = s["sections"]
+    assert floor["depth_m"] == pytest.approx(0.23 + 0.175, abs=0.03)
+    # the discharge through the floor's section is the inflow's
+    assert floor["u_mean_m_per_s"] * floor["depth_m"] == pytest.approx(0.51 * 0.24, rel=0.05)

@@ -111,34 +111,45 @@ def plot_sections(path, profiles, title):
 
 
 def plot_flow_field(path, x, y, u, v, poly, length, title, recirculation=None):
-    """The averaged velocity on a grid (speed in colour, vectors on every few nodes,
-    streamlines; the paper's Figs. 3 and 5b), with the bed and the recirculation zone."""
+    """The averaged velocity on a grid (speed in colour, vectors, streamlines; the
+    paper's Figs. 3 and 5b) over the whole flume (vertical scale exaggerated) and, at
+    true scale, around the first change of the bed, with the reversed near-bed flow."""
     plt = _pyplot()
-    speed = np.hypot(u, v)
-    fig, ax = plt.subplots(figsize=(12, 4))
-    pc = ax.pcolormesh(x, y, np.ma.masked_invalid(speed), cmap="viridis", shading="nearest")
-    fig.colorbar(pc, ax=ax, label="|u| (m/s)")
-    uu, vv = np.ma.masked_invalid(u), np.ma.masked_invalid(v)
-    try:
-        ax.streamplot(x, y, uu, vv, color="w", linewidth=0.5, density=(4, 1), arrowsize=0.6)
-    except ValueError:  # a grid streamplot does not take (too few wet nodes)
-        pass
-    step = max(x.size // 60, 1)
-    ax.quiver(x[::step], y[::2], np.ma.masked_invalid(u[::2, ::step]),
-              np.ma.masked_invalid(v[::2, ::step]), color="k", width=0.0015)
+    fig, (whole, zoom) = plt.subplots(2, 1, figsize=(12, 7.5), height_ratios=[1, 1.3],
+                                      layout="constrained")
     inside = (poly[:, 0] >= 0) & (poly[:, 0] <= length)
     bx = np.concatenate([[0.0], poly[inside, 0], [length]])
     by = np.interp(bx, poly[:, 0], poly[:, 1])
+    changed = np.flatnonzero(np.abs(by - by[0]) > 1e-9)
+    x0 = bx[max(changed[0] - 1, 0)] if changed.size else 0.5 * length
+    lo, hi = max(x0 - 0.5, 0.0), min(x0 + 2.5, length)
+    for ax, stride in ((whole, max(x.size // 60, 1)), (zoom, 2)):
+        _velocity_panel(ax, x, y, u, v, bx, by, stride, recirculation)
+    whole.set_xlim(0.0, length)
+    whole.set_title(f"{title} (whole flume, vertical scale exaggerated)", fontsize=9)
+    zoom.set_xlim(lo, hi)
+    zoom.set_aspect("equal")
+    zoom.set_title(f"x = {lo:.2f}-{hi:.2f} m, true scale", fontsize=9)
+    _save(fig, path)
+
+
+def _velocity_panel(ax, x, y, u, v, bx, by, stride, recirculation):
+    speed = np.hypot(u, v)
+    pc = ax.pcolormesh(x, y, np.ma.masked_invalid(speed), cmap="viridis", shading="nearest")
+    ax.figure.colorbar(pc, ax=ax, label="|u| (m/s)")
+    try:
+        ax.streamplot(x, y, np.ma.masked_invalid(u), np.ma.masked_invalid(v), color="w",
+                      linewidth=0.5, density=(4, 1), arrowsize=0.6)
+    except ValueError:  # too few wet nodes for streamlines
+        pass
+    ax.quiver(x[::stride], y[::2], np.ma.masked_invalid(u[::2, ::stride]),
+              np.ma.masked_invalid(v[::2, ::stride]), color="k", width=0.0015)
     ax.fill_between(bx, by, float(y.min()) - 0.05, color="0.5")
     if recirculation:
         ax.axvspan(recirculation["separation_x_m"], recirculation["reattachment_x_m"],
                    color="r", alpha=0.12, label=f"reversed near-bed flow, "
                    f"{recirculation['recirculation_length_m']:.2f} m")
         ax.legend(fontsize=8, loc="upper right")
-    ax.set_xlim(0.0, length)
     ax.set_ylim(float(y.min()) - 0.02, float(y.max()))
     ax.set_xlabel("x (m)")
     ax.set_ylabel("y (m)")
-    ax.set_title(title, fontsize=9)
-    fig.tight_layout()
-    _save(fig, path)
