@@ -85,11 +85,12 @@ def plot_particles(path, parts, title, field="speed", section=None, depth=None):
 
 def plot_sections(path, profiles, title):
     """Each section's averaged u from the local bed to the averaged surface, side by
-    side (the paper's Fig. A3), with its reference where the bed is the uniform one."""
+    side from upstream (the paper's Fig. A3), with its reference where the bed is the
+    uniform one and the measured points of output.reference."""
     plt = _pyplot()
     n = max(len(profiles), 1)
     fig, axes = plt.subplots(1, n, figsize=(3.2 * n, 4.5), sharey=True, squeeze=False)
-    for ax, (cols, meta) in zip(axes[0], profiles):
+    for ax, (cols, meta) in zip(axes[0], sorted(profiles, key=lambda p: p[1]["x_m"])):
         ax.plot(cols["u"], cols["elevation"], "o-", ms=3, label="sphflume")
         if "u_ref" in cols:
             ax.plot(cols["u_ref"], cols["elevation"], "k-", label=meta["reference"])
