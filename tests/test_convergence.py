@@ -1,0 +1,32 @@
+"""The convergence measure of eqs. (22)-(27) on synthetic profiles of known order."""
+
+import numpy as np
+import pytest
+
+from sphflume.hydraulics import laminar_profile
+from sphflume.post import convergence
+
+
+@pytest.mark.parametrize("p", [1.0, 1.25, 2.0])
+def test_order_and_extrapolation_of_profiles_with_a_known_error(p):
+    """u_h = u + C h^p s(y) at h = 0.01, 0.005, 0.0025: CR = p to round-off (eq. 24:
+    E_01/E_12 = 2^p) and the Richardson profile is u itself."""
+    d, h = 0.2, np.array([0.01, 0.005, 0.0025])
+    y = np.linspace(0.001, d, 57)
+    exact = laminar_profile(y, d, 0.5)
+    shape = np.sin(np.pi * y / d) + 0.3
+    runs = [convergence.on_common_points(y, exact + 40.0 * hh ** p * shape, d)[1] for hh in h]
+    cr, e01, e12 = convergence.order(h, runs)
+    assert cr == pytest.approx(p, rel=1e-9)
+    assert e01 / e12 == pytest.approx(2 ** p, rel=1e-9)
+    yc, u_exact = convergence.on_common_points(y, exact, d)
+    assert yc.size == 40 and yc[0] == pytest.approx(d / 80)
+    np.testing.assert_allclose(convergence.richardson(h, runs, cr), u_exact, atol=1e-9)
+
+
+def test_uneven_resolutions_use_eq_22():
+    """h = 4e-4, 3e-4, 1e-4 (not halved): E_01/E_12 = ((h0 - h1)/(h1 - h2))^CR holds for
+    a linear error, CR = 1."""
+    h = np.array([4e-4, 3e-4, 1e-4])
+    u = [np.full(40, 1.0) + 100 * hh for hh in h]
+    assert convergence.order(h, u)[0] == pytest.approx(1.0, rel=1e-9)
