@@ -116,10 +116,10 @@ class Runner:
 
     def start(self, resume, restart, log):
         if resume:
-            path, t, problems = checkpoint.latest(self.out)
+            path, self.st, problems = checkpoint.load_latest(self.out, self.sim, self.key)
             for p in problems:
-                log.line(f"warning: {p}; resuming from {path.name} (t = {t:.6g} s)", echo=True)
-            self.st = checkpoint.load(path, self.sim, self.key)
+                log.line(f"warning: {p}; resuming from {path.name} (t = {self.sim.t:.6g} s)",
+                         echo=True)
             self.st["resumed"] += 1
             self.sampler.restore(self.st["sampler"])
         elif restart is not None:

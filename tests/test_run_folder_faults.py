@@ -170,3 +170,19 @@ def test_a_kill_during_a_checkpoint_write_leaves_a_good_checkpoint(reference, tm
     r = _cli("resume", str(d), "--quiet")
     assert r.returncode == 0, r.stderr
     assert json.loads((d / "summary.json").read_text())["state_digest"] == reference[0.6]
+
+
+def test_a_checkpoint_of_another_case_is_named(tmp_path):
+    """A checkpoint copied in from a run of another flume (here 1.2 m instead of 1 m) is
+    refused on load with one line naming the file and the field that differs; `resume`
+    falls back to the folder's own previous checkpoint."""
+    a, b = tmp_path / "a", tmp_path / "b"
+    assert _cli("run", *ARGS, "--set", "run.t_end=0.3", "--out", str(a)).returncode == 0
+    assert _cli("run", *ARGS, "--set", "run.t_end=0.3", "--set", "flume.length=1.2",
+                "--out", str(b)).returncode == 0
+    (a / "checkpoint.npz").write_bytes((b / "checkpoint.npz").read_bytes())
+    r = _cli("resume", str(a), "--t-end", "0.4", "--quiet")
+    assert r.returncode == 0, r.stderr
+    warn = [line for line in (r.stdout + r.stderr).splitlines() if "another case" in line]
+    assert len(warn) == 1 and "checkpoint.npz" in warn[0] and "length" in warn[0]
+    assert "resuming from checkpoint.prev.npz" in warn[0]

@@ -130,6 +130,19 @@ def load(path, sim, key=None):
     return meta["runner"]
 
 
+def load_latest(folder, sim, key):
+    """Restore sim from the newest usable checkpoint of a run folder (checkpoint.npz,
+    else checkpoint.prev.npz): verified and of this case. Returns (path, runner state,
+    [problems with the newer one]); CheckpointError naming both if neither is usable."""
+    folder, problems = Path(folder), []
+    for name in (NAME, PREVIOUS):
+        try:
+            return folder / name, load(folder / name, sim, key), problems
+        except CheckpointError as e:
+            problems.append(str(e))
+    raise CheckpointError("; ".join(problems))
+
+
 def latest(folder):
     """(path, time, [problems]) of the newest good checkpoint in a run folder:
     checkpoint.npz, else checkpoint.prev.npz; CheckpointError naming both if neither."""
