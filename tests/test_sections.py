@@ -55,6 +55,7 @@ def test_sections_reach_the_local_surface_and_name_their_reference(channel_case)
     assert s_floor["x_m"] == 0.7 and s_floor["bed_m"] == -0.05 and s_floor["reference"] is None
     assert s_floor["depth_m"] == pytest.approx(0.15, abs=1e-9)
     np.testing.assert_allclose(floor["y"], (np.arange(15) + 0.5) * 0.01)
+    assert np.all(floor["x"] == 0.7) and np.all(floor["bed"] == -0.05)
     np.testing.assert_allclose(floor["u"], floor["elevation"], atol=1e-9)  # u = y, MLS exact
     assert s_up["reference"] == "eq. (20)" and up["y"].size == 10 and "u_ref" in up
     assert not sections.uniform_bed(c, geo, 0.39) and sections.uniform_bed(c, geo, 0.3)

@@ -30,7 +30,9 @@ def section_profiles(case, geometry, averages):
         m = avg.mean()
         depth = averages.eta_at(x) - bed
         keep = np.isfinite(m["u"]) & (y < depth)
-        cols = dict(y=y[keep], elevation=bed + y[keep],
+        n = int(keep.sum())
+        cols = dict(x=np.full(n, x), bed=np.full(n, bed), depth=np.full(n, depth), y=y[keep],
+                    elevation=bed + y[keep],
                     **{k: m[k][keep] for k in ("u", "v", "p", "p_std", "wet_fraction")})
         s = dict(x_m=x, bed_m=round(bed, 6), depth_m=round(depth, 5), samples=avg.samples,
                  u_mean_m_per_s=round(float(np.mean(cols["u"])), 5) if keep.any() else None,
