@@ -136,7 +136,8 @@ def _prepare_resume(args):
     there is nothing to run (bad folder, bad --t-end, a finished run), else None."""
     from pathlib import Path
     d = Path(args.dir)
-    ckpts = [d / n for n in ("checkpoint.npz", "checkpoint.prev.npz")]
+    from .io import checkpoint
+    ckpts = [d / n for n in (checkpoint.NAME, checkpoint.PREVIOUS)]
     if not any(c.is_file() for c in ckpts) or not (d / "case.toml").is_file():
         print(f"sphflume: bad input: resume = {args.dir!r}: not a run folder with a "
               "checkpoint (needs case.toml and checkpoint.npz)", file=sys.stderr)

@@ -46,10 +46,10 @@ OUTPUTS = ("summary.json", "checkpoint.npz", "checkpoint.prev.npz", "history.csv
            "inflow_pressure.csv", "inflow_pressure.png", "stress_budget.csv")
 
 
-def prepare_folder(case, out_dir, resume, force):
+def prepare_folder(case, out, resume, force):
     """The run's folder: made (or, resume, reused); another run's folder is refused
     unless force (then its files are cleared); temporaries of a killed write removed."""
-    out = Path(out_dir or Path("results") / case.case.name)
+    out = Path(out)
     if not resume:
         if any((out / n).exists() for n in ("summary.json", checkpoint.NAME, checkpoint.PREVIOUS)):
             if not force:

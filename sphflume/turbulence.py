@@ -5,8 +5,9 @@ fields, so a rigid-body motion gives nu_T = 0 to round-off).
 
 The mixing-length closure (turbulence.model = "mixing-length") puts the same stress form on
 Prandtl's length l = kappa y (1 - y/D)^(1/2) (Nezu & Nakagawa 1993; y the distance to the
-bed, D the local depth) with van Driest's damping, instead of the particle-scale Cs dx: its uniform flow carries tau = rho u*^2 (1 - y/d),
-which the particle-scale SPS of a 2D flume cannot (`sphflume budget` measures it)."""
+bed, D the local depth) with van Driest's damping, instead of the particle-scale Cs dx:
+its uniform flow carries tau = rho u*^2 (1 - y/d), which the particle-scale SPS of a 2D
+flume cannot (`sphflume budget` measures it)."""
 
 import numpy as np
 from numba import njit, prange

@@ -130,29 +130,27 @@ def load(path, sim, key=None):
     return meta["runner"]
 
 
-def load_latest(folder, sim, key):
-    """Restore sim from the newest usable checkpoint of a run folder (checkpoint.npz,
-    else checkpoint.prev.npz): verified and of this case. Returns (path, runner state,
-    [problems with the newer one]); CheckpointError naming both if neither is usable."""
+def _newest_usable(folder, use):
+    """(path, use(path), [problems with the newer one]) for the first of checkpoint.npz,
+    checkpoint.prev.npz that use() takes; CheckpointError naming both if neither."""
     folder, problems = Path(folder), []
     for name in (NAME, PREVIOUS):
         try:
-            return folder / name, load(folder / name, sim, key), problems
+            return folder / name, use(folder / name), problems
         except CheckpointError as e:
             problems.append(str(e))
     raise CheckpointError("; ".join(problems))
+
+
+def load_latest(folder, sim, key):
+    """Restore sim from the newest usable checkpoint of a run folder, verified and of
+    this case. Returns (path, runner state, [problems with the newer one])."""
+    return _newest_usable(folder, lambda path: load(path, sim, key))
 
 
 def latest(folder):
-    """(path, time, [problems]) of the newest good checkpoint in a run folder:
-    checkpoint.npz, else checkpoint.prev.npz; CheckpointError naming both if neither."""
-    folder, problems = Path(folder), []
-    for name in (NAME, PREVIOUS):
-        try:
-            return folder / name, time_of(folder / name), problems
-        except CheckpointError as e:
-            problems.append(str(e))
-    raise CheckpointError("; ".join(problems))
+    """(path, time, [problems]) of the newest verified checkpoint in a run folder."""
+    return _newest_usable(folder, time_of)
 
 
 def state_digest(parts):

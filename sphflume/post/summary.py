@@ -32,12 +32,14 @@ def summarise(case, sim, sampler, out, wall, particle_steps):
             s["u_max_eq20_m_per_s"] = case.u_max
         s["feed_velocity_m_per_s"] = case.flow.feed_velocity
     mean = sampler.mean()
+    uniform = case.flume.type == "channel" and uniform_bed(case, sim.geometry,
+                                                           case.output.section)
     if mean is not None and sampler.averages is not None:
-        s.update(_averages(case, sim, sampler.averages, out))
+        s.update(_averages(case, sim, sampler.averages, out, uniform))
     if mean is not None:
         if case.flume.type == "tank":
             s.update(_tank_section(case, sim, sampler, out, *mean))
-        elif uniform_bed(case, sim.geometry, case.output.section):
+        elif uniform:
             s.update(_channel_section(case, sim, sampler, out, *mean))
     figures.plot_particles(out / "particles.png", P, f"{case.case.name}, t = {sim.t:.2f} s",
                            case.output.plot_field, case.output.section, sim.geometry.depth)
@@ -113,7 +115,7 @@ def _tank_section(case, sim, sampler, out, uv, pm):
     return s
 
 
-def _averages(case, sim, averages, out):
+def _averages(case, sim, averages, out, uniform):
     """The sections (sections/x_*.csv, sections.png; the first is output.section, and
     its table is profile.csv where the bed under it is not the uniform channel's), the
     near-bed separation, the inflow pressure (inflow_pressure.csv, .png) and the averaged
@@ -124,7 +126,7 @@ def _averages(case, sim, averages, out):
     for cols, meta in profiles:
         output.write_csv(out / "sections" / f"x_{meta['x_m']:.3f}.csv", cols)
     s["sections"] = [{k: v for k, v in meta.items() if k != "measured"} for _, meta in profiles]
-    if not uniform_bed(case, geo, case.output.section) and len(profiles[0][0]["y"]):
+    if not uniform and len(profiles[0][0]["y"]):
         cols = profiles[0][0]
         output.write_csv(out / "profile.csv", cols)
         s.update(profile_section_x_m=case.output.section, profile_samples=profiles[0][1]["samples"])
