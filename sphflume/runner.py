@@ -14,6 +14,7 @@ import tomli_w
 from . import __version__
 from .case import warnings_for
 from .io import checkpoint, output
+from .io.provenance import provenance
 from .io.run_lock import FolderLock
 from .io.run_log import Progress, RunLog
 from .post.profiles import profile_errors
@@ -30,6 +31,11 @@ def _threads(n):
     if n:
         import numba
         numba.set_num_threads(min(n, numba.config.NUMBA_NUM_THREADS))
+
+
+def _threads_in_use():
+    import numba
+    return numba.get_num_threads()
 
 
 class OutputExists(RuntimeError):
@@ -229,6 +235,7 @@ class Runner:
         if reason:
             s["reason"] = reason
         s.update({k: float(f"{v:.10g}") for k, v in s.items() if isinstance(v, float)})
+        s["provenance"] = provenance(_threads_in_use())
         s["files_written"] = self.files_written()
         output.write_json(self.out / "summary.json", s)
         return s
