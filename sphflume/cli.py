@@ -1,6 +1,6 @@
 """Command line: `sphflume run CASE [--set K=V]... [--out DIR] [--force] [--restart-from CKPT]`,
 `sphflume resume DIR`, `sphflume check CASE`, `sphflume fields`, `sphflume windows DIR`,
-`sphflume budget DIR`.
+`sphflume budget DIR`; `sphflume study ...` and `sphflume report ...` (cli_study.py).
 
 Exit codes: 0 finished, 2 bad input, 3 numerical failure, 130 interrupted.
 """
@@ -81,6 +81,8 @@ def _parser():
     bu.add_argument("--reach", type=float, default=0.5, metavar="METRES",
                     help="length upstream of the section the particles are taken from "
                     "(default 0.5)")
+    from .cli_study import add_parsers
+    add_parsers(sub)
     return ap
 
 
@@ -93,6 +95,9 @@ def main(argv=None):
         return _windows(args.dir, args.window)
     if args.cmd == "budget":
         return _budget(args.dir, args.t0, args.reach)
+    if args.cmd in ("study", "report"):
+        from . import cli_study
+        return getattr(cli_study, args.cmd)(args)
     if args.cmd == "resume":
         done = _prepare_resume(args)
         if done is not None:

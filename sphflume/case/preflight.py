@@ -28,7 +28,7 @@ def derived(case):
                  ("transit time to the section", c.output.section / max(u, 1e-12), "s")]
     parts, _ = build(c)
     n = int(parts.physical().sum())
-    dt = c.numerics.dt if c.numerics.dt != "auto" else _adaptive_dt(c)
+    dt = c.numerics.dt if c.numerics.dt != "auto" else adaptive_dt_estimate(c)
     steps = math.ceil(c.run.t_end / dt)
     rows += [("particles (fluid and boundary)", n, "-"),
              ("time step" + (" (adaptive, estimated)" if c.numerics.dt == "auto" else ""), dt, "s"),
@@ -37,7 +37,7 @@ def derived(case):
     return rows
 
 
-def _adaptive_dt(c):
+def adaptive_dt_estimate(c):
     """The adaptive step's limits for the feed velocity (the flow's own may be faster).
     The force limit 0.25 (h/|a|)^(1/2) depends on the projection's particle accelerations
     and is not known before the run: g stands in for |a| (at the default cap laminar-d010's

@@ -36,3 +36,34 @@ def richardson(h, u, cr):
     r = float(h[1]) / float(h[2])
     u1, u2 = np.asarray(u[1], float), np.asarray(u[2], float)
     return u2 + (u2 - u1) / (r ** cr - 1.0)
+
+
+def _relative_l2(u, ref):
+    return float(np.sqrt(np.sum((u - ref) ** 2) / np.sum(ref ** 2)))
+
+
+def study_order(parameter, values, profiles, depth, names):
+    """convergence.json of a series: `profiles` the (y, u, u_ref) tables (pandas, the
+    runs' profile.csv) at resolutions `values` (largest first). On the 40 common points:
+    E and CR of each consecutive three (the last is the finest, the study's CR), the
+    Richardson profile from the finest three, and each run's relative L2 error against
+    it and against the analytical law."""
+    on = [on_common_points(p["y_m"], p["u_m_per_s"], depth) for p in profiles]
+    y, u = on[0][0], [x[1] for x in on]
+    law = on_common_points(profiles[-1]["y_m"], profiles[-1]["u_ref_m_per_s"], depth)[1]
+    triples = []
+    for i in range(len(values) - 2):
+        cr, e01, e12 = order(values[i:i + 3], u[i:i + 3])
+        triples.append(dict(values=list(map(float, values[i:i + 3])), CR=cr, E_coarse=e01,
+                            E_fine=e12))
+    cr = triples[-1]["CR"]
+    extrapolated = richardson(values[-3:], u[-3:], cr) if np.isfinite(cr) and cr > 0 else None
+    runs = [dict(name=n, value=float(h), l2_vs_law=_relative_l2(ui, law),
+                 l2_vs_richardson=(_relative_l2(ui, extrapolated)
+                                   if extrapolated is not None else None))
+            for n, h, ui in zip(names, values, u)]
+    return dict(parameter=parameter, points=int(y.size), depth_m=float(depth), CR=cr,
+                E=[t["E_coarse"] for t in triples] + [triples[-1]["E_fine"]],
+                triples=triples, runs=runs, y_m=y.tolist(), u_m_per_s=[x.tolist() for x in u],
+                u_law_m_per_s=law.tolist(),
+                u_richardson_m_per_s=extrapolated.tolist() if extrapolated is not None else None)

@@ -1,0 +1,120 @@
+"""Command line of studies and reports:
+`sphflume study convergence CASE --dx 0.01 0.005 0.0025 [--set K=V]... [--out DIR]`,
+`sphflume study sweep CASE --vary flow.depth=0.1,0.2 [--vary ...] | --table CSV`,
+`sphflume study resume DIR`, and `sphflume report RUN_OR_STUDY ... --out DIR`."""
+
+import json
+import sys
+from pathlib import Path
+
+
+def add_parsers(sub):
+    st = sub.add_parser("study", help="a set of runs on Dask: a convergence series or a sweep")
+    kinds = st.add_subparsers(dest="kind", required=True)
+    cv = kinds.add_parser("convergence", help="runs at three or more dx (one fixed dt) or dt "
+                          "(one dx), and their order CR of eqs. (22)-(27)")
+    cv.add_argument("case")
+    cv.add_argument("--dx", type=float, nargs="+", default=None, metavar="M")
+    cv.add_argument("--dt", type=float, nargs="+", default=None, metavar="S")
+    sw = kinds.add_parser("sweep", help="the Cartesian product of --vary lists, or the rows "
+                          "of a --table CSV")
+    sw.add_argument("case")
+    sw.add_argument("--vary", action="append", default=[], metavar="KEY=V1,V2,...")
+    sw.add_argument("--table", default=None, metavar="CSV",
+                    help="one run per row; the header names case fields (section.key)")
+    for p in (cv, sw):
+        p.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
+                       help="override a field of every run (repeatable)")
+        p.add_argument("--restart-from", default=None, metavar="CHECKPOINT",
+                       help="start every run from this developed state (same geometry), "
+                       "e.g. a dt series")
+        p.add_argument("--out", default=None, help="study folder (default results/<case>-<kind>)")
+    rs = kinds.add_parser("resume", help="make the rest of the study recorded in DIR/study.json")
+    rs.add_argument("dir")
+    for p in (cv, sw, rs):
+        p.add_argument("--scheduler", default=None, metavar="tcp://HOST:PORT",
+                       help="an existing Dask scheduler (default: a local cluster)")
+        p.add_argument("--threads-per-run", type=int, default=1, metavar="N",
+                       help="numba threads of each run (local cluster: cores / N runs at once)")
+        p.add_argument("--workers", type=int, default=None, metavar="N",
+                       help="local cluster size (default: cores / threads-per-run)")
+    rp = sub.add_parser("report", help="one self-contained HTML page of runs and studies with "
+                        "the paper's figures beside its numbers")
+    rp.add_argument("folders", nargs="+", metavar="RUN_OR_STUDY")
+    rp.add_argument("--out", required=True, help="folder of report.html")
+    rp.add_argument("--markdown", default=None, metavar="FILE",
+                    help="also a Markdown page (its figures in figures/<name>/ beside it)")
+
+
+def _plan(args):
+    if args.kind == "resume":
+        p = Path(args.dir) / "study.json"
+        try:
+            return json.loads(p.read_text())["plan"], Path(args.dir)
+        except (OSError, ValueError, KeyError) as e:
+            raise ValueError(f"study resume = {args.dir!r}: no readable study.json ({e})") from None
+    plan = dict(kind=args.kind, case=args.case, set=list(args.set),
+                restart_from=args.restart_from)
+    if args.kind == "convergence":
+        plan.update(dx=args.dx, dt=args.dt)
+    else:
+        if bool(args.vary) == bool(args.table):
+            raise ValueError("study sweep: give --vary (repeatable) or --table, one of them")
+        plan.update(vary=list(args.vary), table=args.table)
+    if args.restart_from and not Path(args.restart_from).is_file():
+        raise ValueError(f"--restart-from = {args.restart_from!r}: no such file")
+    name = Path(args.case).stem + ("-" + ("dx" if args.dx else "dt") if args.kind == "convergence"
+                                   else "-sweep")
+    return plan, Path(args.out or Path("results") / name)
+
+
+def study(args):
+    from .case import CaseError
+    from .study import StudyError
+    from .study.make import make_study
+    if args.threads_per_run < 1:
+        print(f"sphflume: bad input: --threads-per-run = {args.threads_per_run}: allowed 1 or more",
+              file=sys.stderr)
+        return 2
+    try:
+        plan, out = _plan(args)
+        record = make_study(plan, out, args.scheduler, args.threads_per_run, args.workers,
+                            echo=lambda s: print(f"sphflume {s}", flush=True))
+    except (StudyError, CaseError, ValueError) as e:
+        print(f"sphflume: bad input: {e}", file=sys.stderr)
+        return 2
+    except OSError as e:  # an unreachable scheduler, a full disk
+        print(f"sphflume: study failed: {type(e).__name__}: {e}", file=sys.stderr)
+        return 3
+    bad = [r for r in record["runs"] if r["status"] != "finished"]
+    print(f"sphflume study: {len(record['runs']) - len(bad)} of {len(record['runs'])} runs "
+          f"finished, wall {record['wall_time_s']:.1f} s (the runs' own wall times add up to "
+          f"{record['runs_wall_time_s']:.1f} s); {out}/study.json")
+    for r in bad:
+        print(f"sphflume study: {r['name']}: {r['status']} {r.get('error', '')}".rstrip(),
+              file=sys.stderr)
+    if "convergence" in record:
+        c = record["convergence"]
+        print(f"sphflume study: CR = {c['CR']:.3f} in {c['parameter']} (eq. 22), E = "
+              + ", ".join(f"{e:.3e}" for e in c["E"]) + f" m/s; {out}/convergence.json, "
+              "convergence.png")
+    return 3 if bad else 0
+
+
+def report(args):
+    from .case import CaseError
+    from .report.render import write_report
+    for f in args.folders:
+        d = Path(f)
+        if not ((d / "study.json").is_file() or (d / "case.toml").is_file()):
+            print(f"sphflume: bad input: report: {f!r} is neither a run folder (case.toml) nor "
+                  "a study folder (study.json)", file=sys.stderr)
+            return 2
+    try:
+        paths = write_report(args.folders, args.out, args.markdown,
+                             command="sphflume report " + " ".join(sys.argv[2:]))
+    except (CaseError, ValueError, KeyError) as e:
+        print(f"sphflume: bad input: report: {e}", file=sys.stderr)
+        return 2
+    print("sphflume: written " + ", ".join(map(str, paths)))
+    return 0

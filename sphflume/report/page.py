@@ -1,0 +1,190 @@
+"""The report's content as a list of blocks (headings, paragraphs, tables, figures),
+built from run folders and study folders; render.py writes it as HTML or Markdown.
+Every number in a table is a Num that names the file and key it was read from."""
+
+import json
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from . import figures, paper
+
+
+@dataclass(frozen=True)
+class Num:
+    """A number read from `source` ("FOLDER/FILE#key.path")."""
+    value: object
+    source: str
+
+    def text(self):
+        return fmt(self.value)
+
+
+def fmt(v):
+    """How a number is written in the report (the test reads it back the same way)."""
+    if isinstance(v, bool) or v is None:
+        return str(v)
+    if isinstance(v, int):
+        return str(v)
+    if isinstance(v, float):
+        return f"{v:.4g}"
+    return str(v)
+
+
+def lookup(data, key):
+    """data["a"]["b"][0] for key "a.b.0" (None where a part is missing)."""
+    for part in key.split("."):
+        if isinstance(data, list) and part.isdigit() and int(part) < len(data):
+            data = data[int(part)]
+        elif isinstance(data, dict) and part in data:
+            data = data[part]
+        else:
+            return None
+    return data
+
+
+class Source:
+    """A JSON file of a folder, whose values become Nums."""
+
+    def __init__(self, folder, name):
+        self.folder, self.name = str(folder), name
+        p = Path(folder) / name
+        self.data = json.loads(p.read_text()) if p.is_file() else {}
+
+    def num(self, key):
+        v = lookup(self.data, key)
+        return None if v is None else Num(v, f"{self.folder}/{self.name}#{key}")
+
+
+def _rows(src, items):
+    """Table rows (label, Num, paper) for the keys the file holds."""
+    rows = []
+    for label, key, said in items:
+        n = src.num(key)
+        if n is not None:
+            rows.append((label, n, said if said is not None else ""))
+    return rows
+
+
+def run_blocks(folder):
+    """The blocks of one run folder."""
+    from ..case import load
+    d = Path(folder)
+    case = load(d / "case.toml")
+    s = Source(folder, "summary.json")
+    name = case.case.name
+    blocks = [("h2", f"Run {name} ({d})", f"run-{d.name}"),
+              ("p", case.case.description or "")]
+    blocks.append(("table", ("run", "value"), _rows(s, [
+        ("status", "status", None), ("simulated time (s)", "t_end_s", None),
+        ("steps", "steps", None), ("particles", "particles_total", None),
+        ("wall time (s)", "wall_time_s", None),
+        ("particle-steps per second", "particle_steps_per_s", None),
+        ("commit", "provenance.commit", None), ("host", "provenance.host", None),
+        ("CPU", "provenance.cpu", None), ("threads", "provenance.threads", None),
+        ("made (UTC)", "provenance.date", None)])))
+    if "provenance" not in s.data:
+        blocks.append(("p", "This run's summary records no commit or machine (made before "
+                       "sphflume recorded them)."))
+    said_m = paper.fitted_m(case) if case.turbulent else None
+    results = _rows(s, [
+        ("relative L2 error against eq. (20)" if not case.turbulent else
+         "relative L2 error against eq. (21), m = 6", "profile_l2_error",
+         paper.LAMINAR if not case.turbulent else None),
+        ("fitted m of eq. (21)", "fitted_m", said_m),
+        ("relative L2 error against the log law", "profile_l2_error_log_law", None),
+        ("near-bed u (m/s)", "near_bed_u_m_per_s", None),
+        ("near-bed u of the law (m/s)", "near_bed_u_ref_m_per_s", None),
+        ("inflow pressure: relative L2 against hydrostatic", "inflow_pressure.l2_error",
+         paper.INFLOW_PRESSURE),
+        ("inflow pressure: noise (std / bed pressure)", "inflow_pressure.noise", None),
+        ("separation x (m)", "recirculation.separation_x_m", paper.TRENCH),
+        ("reattachment x (m)", "recirculation.reattachment_x_m", None),
+        ("recirculation length (m)", "recirculation.recirculation_length_m", None),
+        ("particles lost", "particles_lost", None)])
+    if "recirculation" in s.data and s.data["recirculation"] is None:
+        results.append(("recirculation", "none found", paper.TRENCH))
+    blocks.append(("table", ("result", "this run", "Tan et al. (2015)"), results))
+    blocks += _run_figures(d, case, s)
+    return blocks
+
+
+def _run_figures(d, case, s):
+    import pandas as pd
+    out, name = [], case.case.name
+    if (d / "flow_field.npz").is_file():
+        with np.load(d / "flow_field.npz") as z:
+            field = {k: z[k] for k in z.files}
+        out.append(("figure", f"{d.name}-flow-field", figures.velocity_field(
+            field, f"{name}: time-averaged u and velocity vectors"),
+            "Figs. 2, 3, 5: velocity contours and vectors of the time-averaged flow"))
+    if (d / "profile.csv").is_file():
+        law = "eq. (21), m = 6" if case.turbulent else "eq. (20)"
+        fig = figures.section_profile(pd.read_csv(d / "profile.csv"), f"{name}: x = "
+                                      f"{s.data.get('profile_section_x_m', 0):.2f} m", law,
+                                      s.data.get("fitted_m"))
+        which = "Figs. 6, 7, A1" if case.turbulent else "Fig. 4"
+        out.append(("figure", f"{d.name}-profile", fig,
+                    f"{which}: time-averaged velocity profile at the section against {law}"))
+    tables = sorted(((float(p.stem[2:]), pd.read_csv(p)) for p in (d / "sections").glob("x_*.csv")),
+                    key=lambda t: t[0]) if (d / "sections").is_dir() else []
+    if tables:
+        out.append(("figure", f"{d.name}-sections", figures.sections(tables, f"{name}: sections"),
+                    "Fig. A3: time-averaged u at the sections over the bed"))
+    if (d / "inflow_pressure.csv").is_file():
+        out.append(("figure", f"{d.name}-inflow-pressure", figures.inflow_pressure(
+            pd.read_csv(d / "inflow_pressure.csv"), f"{name}: inflow pressure"),
+            "Fig. A4: pressure on the inflow line against hydrostatic"))
+    return out
+
+
+def study_blocks(folder):
+    """The blocks of one study folder: its runs, its wall time and, for a convergence
+    series, the order against the paper's with Figs. 8-10."""
+    d = Path(folder)
+    st = Source(folder, "study.json")
+    runs = st.data.get("runs", [])
+    blocks = [("h2", f"Study {d.name} ({st.data.get('kind')})", f"study-{d.name}"),
+              ("p", f"Case {st.data.get('plan', {}).get('case')}, "
+                    f"{len(runs)} runs; scheduler {st.data.get('scheduler', 'none (all finished before)')}.")]
+    rows = []
+    for i, r in enumerate(runs):
+        for label, key in (("status", "status"), ("wall time (s)", "wall_time_s"),
+                           ("steps", "steps"), ("particles", "particles_total")):
+            n = st.num(f"runs.{i}.{key}")
+            if n is not None:
+                rows.append((f"{r['name']}: {label}", n, ""))
+    rows += _rows(st, [("study wall time (s)", "wall_time_s", None),
+                       ("sum of the runs' wall times (s)", "runs_wall_time_s", None)])
+    blocks.append(("table", ("study", "value", ""), rows))
+    conv_path = d / "convergence.json"
+    if conv_path.is_file():
+        blocks += _convergence_blocks(d, Source(folder, "convergence.json"))
+    return blocks
+
+
+def _convergence_blocks(d, cv):
+    c = cv.data
+    said = paper.order(c["parameter"], c.get("turbulent"))
+    rows = [("CR, eq. (24)/(27)", cv.num("CR"), f"{said}" if said else "")]
+    for i in range(len(c["E"])):
+        rows.append((f"E between runs {i + 1} and {i + 2} (m/s)", cv.num(f"E.{i}"), ""))
+    for i, r in enumerate(c["runs"]):
+        rows.append((f"{r['name']}: L2 against {c.get('law')}", cv.num(f"runs.{i}.l2_vs_law"), ""))
+        n = cv.num(f"runs.{i}.l2_vs_richardson")
+        if n is not None:
+            rows.append((f"{r['name']}: L2 against the Richardson profile", n, ""))
+    sym = "Figs. 8 and 10" if c["parameter"].endswith("dx") else "Fig. 9"
+    return [("table", ("convergence", "this study", "Tan et al. (2015)"), rows),
+            ("figure", f"{d.name}-convergence", figures.convergence_figure(c),
+             f"{sym}: profiles of the series on {c['points']} points over the depth, their "
+             "differences, and the near-bed region")]
+
+
+def blocks_for(folders):
+    """The report's blocks for run and study folders, in the order given."""
+    out = []
+    for f in folders:
+        out += study_blocks(f) if (Path(f) / "study.json").is_file() else run_blocks(f)
+    return out

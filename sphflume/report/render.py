@@ -1,0 +1,94 @@
+"""Writing the report's blocks: one self-contained HTML page (figures embedded as PNG
+data, no network needed) and, optionally, a Markdown page with its figures beside it."""
+
+import base64
+import html as H
+import os
+from datetime import datetime, timezone
+from pathlib import Path
+
+from ..io import output
+from . import figures
+from .page import Num, blocks_for
+
+STYLE = """body{font-family:sans-serif;max-width:70em;margin:1em auto;padding:0 1em;color:#222}
+table{border-collapse:collapse;margin:0.5em 0}td,th{border:1px solid #ccc;padding:2px 8px;
+text-align:left;font-size:0.9em}td.num{font-family:monospace}figure{margin:1em 0}
+img{max-width:100%}figcaption{font-size:0.85em;color:#555}"""
+
+
+def _cell_html(c):
+    if isinstance(c, Num):
+        return f'<td class="num" data-source="{H.escape(c.source)}">{H.escape(c.text())}</td>'
+    return f"<td>{H.escape(str(c))}</td>"
+
+
+def to_html(blocks, title, byline):
+    parts = [f"<!doctype html><html><head><meta charset=\"utf-8\"><title>{H.escape(title)}"
+             f"</title><style>{STYLE}</style></head><body><h1>{H.escape(title)}</h1>",
+             f"<p>{H.escape(byline)}</p><ul>"]
+    parts += [f'<li><a href="#{b[2]}">{H.escape(b[1])}</a></li>' for b in blocks if b[0] == "h2"]
+    parts.append("</ul>")
+    for b in blocks:
+        if b[0] == "h2":
+            parts.append(f'<h2 id="{b[2]}">{H.escape(b[1])}</h2>')
+        elif b[0] == "p" and b[1]:
+            parts.append(f"<p>{H.escape(b[1])}</p>")
+        elif b[0] == "table":
+            head = "".join(f"<th>{H.escape(h)}</th>" for h in b[1])
+            rows = "".join("<tr>" + "".join(_cell_html(c) for c in r) + "</tr>" for r in b[2])
+            parts.append(f"<table><tr>{head}</tr>{rows}</table>")
+        elif b[0] == "figure":
+            data = base64.b64encode(b[2]).decode()
+            parts.append(f'<figure id="fig-{H.escape(b[1])}"><img alt="{H.escape(b[3])}" '
+                         f'src="data:image/png;base64,{data}"><figcaption>{H.escape(b[3])}'
+                         "</figcaption></figure>")
+    parts.append("</body></html>\n")
+    return "\n".join(parts)
+
+
+def _cell_md(c):
+    text = c.text() if isinstance(c, Num) else str(c)
+    return text.replace("|", "\\|")
+
+
+def to_markdown(blocks, title, byline, figure_dir, page_dir):
+    lines = [f"# {title}", "", byline, ""]
+    for b in blocks:
+        if b[0] == "h2":
+            lines += [f"## {b[1]}", ""]
+        elif b[0] == "p" and b[1]:
+            lines += [b[1], ""]
+        elif b[0] == "table" and b[2]:
+            lines += ["| " + " | ".join(b[1]) + " |", "|" + "---|" * len(b[1])]
+            lines += ["| " + " | ".join(_cell_md(c) for c in r) + " |" for r in b[2]]
+            lines.append("")
+        elif b[0] == "figure":
+            path = Path(figure_dir) / f"{b[1]}.png"
+            output.atomic_write(path, lambda p, data=b[2]: Path(p).write_bytes(data), ".png")
+            lines += [f"![{b[3]}]({os.path.relpath(path, page_dir)})", "", f"*{b[3]}*", ""]
+    return "\n".join(lines) + "\n"
+
+
+def write_report(folders, out_dir, markdown=None, command=None):
+    """report.html in out_dir (and the Markdown page `markdown`, its figures in
+    figures/ beside it) for the run and study folders; returns the written paths."""
+    from .. import __version__
+    from ..io.provenance import commit
+    blocks = [(b[0], b[1], figures.png_bytes(b[2]), b[3]) if b[0] == "figure" else b
+              for b in blocks_for(folders)]
+    made = datetime.now(timezone.utc).strftime("%Y-%m-%d %H:%M UTC")
+    byline = (f"Made {made} by sphflume {__version__} (commit {commit() or 'unknown'})"
+              + (f" with `{command}`" if command else "") + ".")
+    title = "sphflume report: Tan et al. (2015) reproduced"
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    written = [out / "report.html"]
+    output.write_text(written[0], to_html(blocks, title, byline))
+    if markdown:
+        md = Path(markdown)
+        md.parent.mkdir(parents=True, exist_ok=True)
+        fig_dir = md.parent / "figures" / md.stem
+        output.write_text(md, to_markdown(blocks, title, byline, fig_dir, md.parent))
+        written.append(md)
+    return written

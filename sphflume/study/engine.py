@@ -1,0 +1,88 @@
+"""The runs of a study as tasks on dask.distributed: a LocalCluster sized to this
+machine's cores by default, or an existing scheduler. Dask does the scheduling, the
+retries and the rescheduling of a dead worker's task; the task itself makes a rerun
+cheap: it skips a finished run and resumes an interrupted one from its checkpoint."""
+
+import contextlib
+import logging
+import os
+
+
+def run_task(case, folder, restart_from=None):
+    """One run of a study, in a Dask worker: skipped if finished there, resumed from
+    its checkpoint if interrupted (a worker that died), else run; returns its summary."""
+    from ..api import run
+    from .folders import state, summary_of
+    st = state(folder, case)
+    if st in ("finished", "failed"):
+        return summary_of(folder)
+    resume = st == "checkpointed"
+    return run(case, folder, quiet=True, resume=resume, force=st == "started",
+               restart_from=None if resume else restart_from).summary
+
+
+def local_workers(threads_per_run, runs):
+    """Workers of a LocalCluster: as many runs at once as the cores hold."""
+    return max(1, min(runs, (os.cpu_count() or 1) // max(threads_per_run, 1)))
+
+
+@contextlib.contextmanager
+def client(scheduler=None, workers=1):
+    """A dask.distributed Client: of the scheduler at `scheduler` (tcp://HOST:PORT), or
+    of a LocalCluster of `workers` worker processes taking one run at a time."""
+    from dask.distributed import Client, LocalCluster
+    if scheduler:
+        with Client(scheduler, timeout="20s") as c:
+            yield c
+        return
+    with LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
+                      silence_logs=logging.ERROR) as cluster, Client(cluster) as c:
+        yield c
+
+
+def execute(dask_client, jobs, on_progress, poll_s=2.0):
+    """Run jobs [(key, case, folder, restart_from)] on the client; on_progress(counts,
+    results, running) is called whenever a run starts or ends, with counts of done,
+    running and waiting runs, the results so far {key: summary or an error string} and
+    the keys running now. Returns the results."""
+    from dask.distributed import wait
+    futures = {dask_client.submit(run_task, case, folder, restart, key=key, pure=False,
+                                  retries=1, priority=rank): key
+               for rank, (key, case, folder, restart) in enumerate(sorted(jobs, key=_cost))}
+    results, last = {}, None
+    pending = set(futures)
+    while True:
+        for f in [f for f in pending if f.done()]:
+            pending.discard(f)
+            results[futures[f]] = _result(f)
+        busy = {k for keys in dask_client.processing().values() for k in keys}
+        running = {futures[f] for f in pending if futures[f] in busy}
+        counts = dict(done=len(results), running=len(running))
+        counts["waiting"] = len(pending) - counts["running"]
+        if counts != last:
+            on_progress(counts, results, running)
+            last = counts
+        if not pending:
+            return results
+        try:
+            wait(list(pending), timeout=poll_s, return_when="FIRST_COMPLETED")
+        except TimeoutError:  # none ended within poll_s: look again who runs
+            pass
+
+
+def _cost(job):
+    """Particle-steps of a run, roughly: the longest runs start first (a study of
+    unequal runs ends sooner): the costlier a run, the higher its Dask priority."""
+    from ..case.preflight import adaptive_dt_estimate
+    case = job[1]
+    dt = case.numerics.dt if case.numerics.dt != "auto" else adaptive_dt_estimate(case)
+    return case.run.t_end / dt * case.flow.depth / case.numerics.dx ** 2
+
+
+def _result(future):
+    """The run's summary, or a one-line error (a worker that died too often, an
+    exception in the run)."""
+    try:
+        return future.result()
+    except Exception as e:  # noqa: BLE001 - reported per run; the study goes on
+        return f"{type(e).__name__}: {e}"

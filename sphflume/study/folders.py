@@ -1,0 +1,57 @@
+"""What a study's run folder holds: nothing yet, an interrupted run to resume, a
+finished run to skip, or a run of another case (refused)."""
+
+import json
+from pathlib import Path
+
+from ..case import CaseError, load
+from ..io import checkpoint
+from .plan import StudyError
+
+IGNORED = {("run", "threads")}  # a run setting, not part of what the run computes
+
+
+def _comparable(case):
+    d = case.to_dict()
+    for sec, key in IGNORED:
+        d.get(sec, {}).pop(key, None)
+    return d
+
+
+def _difference(a, b):
+    for sec in sorted(set(a) | set(b)):
+        for key in sorted(set(a.get(sec, {})) | set(b.get(sec, {}))):
+            va, vb = a.get(sec, {}).get(key), b.get(sec, {}).get(key)
+            if va != vb:
+                return f"{sec}.{key} = {va!r} there, {vb!r} here"
+    return None
+
+
+def summary_of(folder):
+    """summary.json of a run folder as a dict ({} if none or unreadable)."""
+    try:
+        return json.loads((Path(folder) / "summary.json").read_text())
+    except (OSError, ValueError):
+        return {}
+
+
+def state(folder, case):
+    """'new', 'finished', 'failed', 'checkpointed' (to resume) or 'started' (no
+    checkpoint yet: to start again); a folder holding another case raises StudyError."""
+    d = Path(folder)
+    if not (d / "case.toml").is_file():
+        return "new"
+    try:
+        there = load(d / "case.toml")
+    except CaseError as e:
+        raise StudyError(f"{d}/: its case.toml cannot be used ({e}); move the folder away") from None
+    diff = _difference(_comparable(there), _comparable(case))
+    if diff:
+        raise StudyError(f"{d}/ holds a run of another case ({diff}); choose another --out "
+                         "or move the folder away")
+    status = summary_of(d).get("status")
+    if status in ("finished", "failed"):  # a failed run fails again: it is reported, not redone
+        return status
+    if any((d / n).is_file() for n in (checkpoint.NAME, checkpoint.PREVIOUS)):
+        return "checkpointed"
+    return "started"
