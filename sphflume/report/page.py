@@ -67,6 +67,10 @@ def _rows(src, items):
     return rows
 
 
+def _meta_rows(src, items):
+    return [(label, n) for label, n, _ in _rows(src, [(a, b, None) for a, b in items])]
+
+
 def run_blocks(folder):
     """The blocks of one run folder."""
     from ..case import load
@@ -76,14 +80,13 @@ def run_blocks(folder):
     name = case.case.name
     blocks = [("h2", f"Run {name} ({d})", f"run-{d.name}"),
               ("p", case.case.description or "")]
-    blocks.append(("table", ("run", "value"), _rows(s, [
-        ("status", "status", None), ("simulated time (s)", "t_end_s", None),
-        ("steps", "steps", None), ("particles", "particles_total", None),
-        ("wall time (s)", "wall_time_s", None),
-        ("particle-steps per second", "particle_steps_per_s", None),
-        ("commit", "provenance.commit", None), ("host", "provenance.host", None),
-        ("CPU", "provenance.cpu", None), ("threads", "provenance.threads", None),
-        ("made (UTC)", "provenance.date", None)])))
+    blocks.append(("table", ("run", "value"), _meta_rows(s, [
+        ("status", "status"), ("simulated time (s)", "t_end_s"), ("steps", "steps"),
+        ("particles", "particles_total"), ("wall time (s)", "wall_time_s"),
+        ("particle-steps per second", "particle_steps_per_s"),
+        ("commit", "provenance.commit"), ("host", "provenance.host"),
+        ("CPU", "provenance.cpu"), ("cores", "provenance.cores"),
+        ("threads", "provenance.threads"), ("made (UTC)", "provenance.date")])))
     if "provenance" not in s.data:
         blocks.append(("p", "This run's summary records no commit or machine (made before "
                        "sphflume recorded them)."))
@@ -103,7 +106,7 @@ def run_blocks(folder):
         ("reattachment x (m)", "recirculation.reattachment_x_m", None),
         ("recirculation length (m)", "recirculation.recirculation_length_m", None),
         ("particles lost", "particles_lost", None)])
-    if "recirculation" in s.data and s.data["recirculation"] is None:
+    if case.flume.bed and s.data.get("recirculation", 0) is None:
         results.append(("recirculation", "none found", paper.TRENCH))
     blocks.append(("table", ("result", "this run", "Tan et al. (2015)"), results))
     blocks += _run_figures(d, case, s)
@@ -119,9 +122,10 @@ def _run_figures(d, case, s):
         out.append(("figure", f"{d.name}-flow-field", figures.velocity_field(
             field, f"{name}: time-averaged u and velocity vectors"),
             "Figs. 2, 3, 5: velocity contours and vectors of the time-averaged flow"))
-    if (d / "profile.csv").is_file():
+    profile = pd.read_csv(d / "profile.csv") if (d / "profile.csv").is_file() else {}
+    if "u_ref_m_per_s" in profile:  # a uniform bed upstream (else the sections show it)
         law = "eq. (21), m = 6" if case.turbulent else "eq. (20)"
-        fig = figures.section_profile(pd.read_csv(d / "profile.csv"), f"{name}: x = "
+        fig = figures.section_profile(profile, f"{name}: x = "
                                       f"{s.data.get('profile_section_x_m', 0):.2f} m", law,
                                       s.data.get("fitted_m"))
         which = "Figs. 6, 7, A1" if case.turbulent else "Fig. 4"
@@ -145,19 +149,23 @@ def study_blocks(folder):
     d = Path(folder)
     st = Source(folder, "study.json")
     runs = st.data.get("runs", [])
+    made = [i for i in st.data.get("invocations", []) if i.get("runs_made")]
+    how = "; ".join(f"{len(i['runs_made'])} runs on {i.get('workers')} Dask workers of "
+                    f"{i.get('scheduler')} ({i.get('threads_per_run')} thread(s) a run)"
+                    for i in made)
     blocks = [("h2", f"Study {d.name} ({st.data.get('kind')})", f"study-{d.name}"),
-              ("p", f"Case {st.data.get('plan', {}).get('case')}, "
-                    f"{len(runs)} runs; scheduler {st.data.get('scheduler', 'none (all finished before)')}.")]
+              ("p", f"Case {st.data.get('plan', {}).get('case')}, {len(runs)} runs: "
+                    f"{how or 'none made by the study'}.")]
     rows = []
     for i, r in enumerate(runs):
         for label, key in (("status", "status"), ("wall time (s)", "wall_time_s"),
                            ("steps", "steps"), ("particles", "particles_total")):
             n = st.num(f"runs.{i}.{key}")
             if n is not None:
-                rows.append((f"{r['name']}: {label}", n, ""))
-    rows += _rows(st, [("study wall time (s)", "wall_time_s", None),
-                       ("sum of the runs' wall times (s)", "runs_wall_time_s", None)])
-    blocks.append(("table", ("study", "value", ""), rows))
+                rows.append((f"{r['name']}: {label}", n))
+    rows += _meta_rows(st, [("study wall time (s)", "wall_time_s"),
+                            ("sum of the runs' wall times (s)", "runs_wall_time_s")])
+    blocks.append(("table", ("study", "value"), rows))
     conv_path = d / "convergence.json"
     if conv_path.is_file():
         blocks += _convergence_blocks(d, Source(folder, "convergence.json"))

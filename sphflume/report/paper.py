@@ -7,8 +7,9 @@ FITTED_M_MIRROR = "much closer to m = 6 than over the fixed wall (Appendix I)"
 CR = {("numerics.dx", False): 1.25, ("numerics.dx", True): 1.05,
       ("numerics.dt", False): 1.02, ("numerics.dt", True): 0.98}
 LAMINAR = "\"very satisfactory\" agreement with eq. (20); larger near-bed error at d = 0.1 m"
-INFLOW_PRESSURE = "almost hydrostatic with XSPH, noisy without (Fig. A4)"
-TRENCH = "the flow separates at the trench's upstream slope (Appendix II, Fig. A3)"
+INFLOW_PRESSURE = "almost hydrostatic (Fig. A4)"
+TRENCH = ("reversed flow in the trench from flow separation and circulation, velocities "
+          "in good agreement with Alfrink and van Rijn (1983) (Appendix II, Fig. A3)")
 
 
 def fitted_m(case):

@@ -89,6 +89,7 @@ def write_report(folders, out_dir, markdown=None, command=None):
         md = Path(markdown)
         md.parent.mkdir(parents=True, exist_ok=True)
         fig_dir = md.parent / "figures" / md.stem
+        fig_dir.mkdir(parents=True, exist_ok=True)
         output.write_text(md, to_markdown(blocks, title, byline, fig_dir, md.parent))
         written.append(md)
     return written

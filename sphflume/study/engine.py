@@ -47,16 +47,18 @@ def execute(dask_client, jobs, on_progress, poll_s=2.0):
     the keys running now. Returns the results."""
     from dask.distributed import wait
     futures = {dask_client.submit(run_task, case, folder, restart, key=key, pure=False,
-                                  retries=1, priority=rank): key
-               for rank, (key, case, folder, restart) in enumerate(sorted(jobs, key=_cost))}
+                                  retries=1, priority=-rank): key
+               for rank, (key, case, folder, restart) in
+               enumerate(sorted(jobs, key=_cost, reverse=True))}
+    folders = {key: folder for key, _, folder, _ in jobs}
     results, last = {}, None
     pending = set(futures)
     while True:
         for f in [f for f in pending if f.done()]:
             pending.discard(f)
             results[futures[f]] = _result(f)
-        busy = {k for keys in dask_client.processing().values() for k in keys}
-        running = {futures[f] for f in pending if futures[f] in busy}
+        held = {k for keys in dask_client.processing().values() for k in keys}
+        running = {futures[f] for f in pending if _running(futures[f], folders, held)}
         counts = dict(done=len(results), running=len(running))
         counts["waiting"] = len(pending) - counts["running"]
         if counts != last:
@@ -70,9 +72,16 @@ def execute(dask_client, jobs, on_progress, poll_s=2.0):
             pass
 
 
+def _running(key, folders, held):
+    """A task a worker holds whose run says it is running (a worker also holds tasks
+    queued behind the one it executes)."""
+    from .folders import summary_of
+    return key in held and summary_of(folders[key]).get("status") == "running"
+
+
 def _cost(job):
     """Particle-steps of a run, roughly: the longest runs start first (a study of
-    unequal runs ends sooner): the costlier a run, the higher its Dask priority."""
+    unequal runs ends sooner): the costliest is submitted first, with the highest priority."""
     from ..case.preflight import adaptive_dt_estimate
     case = job[1]
     dt = case.numerics.dt if case.numerics.dt != "auto" else adaptive_dt_estimate(case)

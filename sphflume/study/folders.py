@@ -18,12 +18,16 @@ def _comparable(case):
     return d
 
 
+def _shown(v):
+    return f"{v:.12g}" if isinstance(v, float) else repr(v)
+
+
 def _difference(a, b):
     for sec in sorted(set(a) | set(b)):
         for key in sorted(set(a.get(sec, {})) | set(b.get(sec, {}))):
             va, vb = a.get(sec, {}).get(key), b.get(sec, {}).get(key)
             if va != vb:
-                return f"{sec}.{key} = {va!r} there, {vb!r} here"
+                return f"{sec}.{key} = {_shown(va)} there, {_shown(vb)} here"
     return None
 
 

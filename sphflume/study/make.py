@@ -3,6 +3,7 @@ finished on Dask with progress, record everything in study.json and, for a conve
 series, write convergence.json and convergence.png (Figs. 8-10)."""
 
 import dataclasses
+import json
 import time
 from datetime import datetime, timezone
 from pathlib import Path
@@ -48,8 +49,10 @@ def make_study(plan, out, scheduler=None, threads_per_run=1, workers=None, echo=
     states = {r.name: state(out / r.name, r.case) for r in runs}  # refuses foreign folders
     out.mkdir(parents=True, exist_ok=True)
     todo = [r for r in runs if states[r.name] not in ("finished", "failed")]
+    inv = dict(started=datetime.now(timezone.utc).strftime("%Y-%m-%dT%H:%M:%SZ"),
+               runs_made=[r.name for r in todo])
     record = dict(kind=plan["kind"], plan=plan, out=str(out),
-                  started=datetime.now(timezone.utc).strftime("%Y-%m-%dT%H:%M:%SZ"),
+                  invocations=_previous(out).get("invocations", []) + [inv],
                   runs=[_entry(r, out / r.name, status=None if r not in todo else "waiting")
                         for r in runs])
     output.write_json(out / RECORD, record)
@@ -58,14 +61,16 @@ def make_study(plan, out, scheduler=None, threads_per_run=1, workers=None, echo=
     echo(f"study: {len(runs)} runs in {out}/: {skipped} finished before (skipped), "
          f"{resumed} to resume from their checkpoints, {len(todo) - resumed} to run")
     t0 = time.perf_counter()
-    if todo:
-        results = _on_dask(record, runs, todo, out, scheduler, threads_per_run, workers, echo)
-    else:
-        results = {}
+    results = _on_dask(record, inv, runs, todo, out, scheduler, threads_per_run, workers,
+                       echo) if todo else {}
+    inv["wall_time_s"] = round(time.perf_counter() - t0, 3)
     record["runs"] = [_entry(r, out / r.name, results.get(r.name)) for r in runs]
-    record["wall_time_s"] = round(time.perf_counter() - t0, 3)
-    record["runs_wall_time_s"] = round(sum(
-        results[k].get("wall_time_s", 0.0) for k in results if isinstance(results[k], dict)), 3)
+    # the study's own time, summed over the invocations that made runs, beside the
+    # time the runs took each (their sum is what one after another would have cost
+    # at the same threads a run)
+    record["wall_time_s"] = round(sum(i.get("wall_time_s", 0.0) for i in record["invocations"]
+                                      if i["runs_made"]), 3)
+    record["runs_wall_time_s"] = round(sum(e.get("wall_time_s", 0.0) for e in record["runs"]), 3)
     if plan["kind"] == "convergence" and all(e["status"] == "finished" for e in record["runs"]):
         from .convergence import write_convergence
         record["convergence"] = write_convergence(out, runs, plan)
@@ -73,17 +78,25 @@ def make_study(plan, out, scheduler=None, threads_per_run=1, workers=None, echo=
     return record
 
 
-def _on_dask(record, runs, todo, out, scheduler, threads_per_run, workers, echo):
+def _previous(out):
+    """The study.json already in the folder ({} if none or unreadable)."""
+    try:
+        return json.loads((Path(out) / RECORD).read_text())
+    except (OSError, ValueError):
+        return {}
+
+
+def _on_dask(record, inv, runs, todo, out, scheduler, threads_per_run, workers, echo):
     jobs = [(r.name, _with_threads(r.case, threads_per_run), str(out / r.name),
              record["plan"].get("restart_from")) for r in todo]
     n = workers or engine.local_workers(threads_per_run, len(todo))
     t0 = time.perf_counter()
     with engine.client(scheduler, n) as c:
         info = c.scheduler_info()
-        record.update(scheduler=c.scheduler.address, dashboard=c.dashboard_link,
-                      workers=len(info.get("workers", {})), threads_per_run=threads_per_run)
-        echo(f"dask: scheduler {record['scheduler']}, {record['workers']} workers, "
-             f"{threads_per_run} thread(s) a run; dashboard {record['dashboard']}")
+        inv.update(scheduler=c.scheduler.address, dashboard=c.dashboard_link,
+                   workers=len(info.get("workers", {})), threads_per_run=threads_per_run)
+        echo(f"dask: scheduler {inv['scheduler']}, {inv['workers']} workers, "
+             f"{threads_per_run} thread(s) a run; dashboard {inv['dashboard']}")
 
         def progress(counts, results, running):
             echo(f"study: {counts['done']} done, {counts['running']} running, "
