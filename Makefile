@@ -1,4 +1,5 @@
-# Two commands: `make run` (the paper's laminar case) and `make test`; `make demo` is the tutorial.
+# Two commands: `make run` (the paper's laminar case) and `make test`; `make demo` is the
+# tutorial, `make paper` every run of the paper with its report.
 PY ?= python3
 VENV := .venv
 BIN := $(VENV)/bin
@@ -7,7 +8,7 @@ export OPENBLAS_NUM_THREADS := 1
 export OMP_NUM_THREADS := 1
 export MKL_NUM_THREADS := 1
 
-.PHONY: run demo test validate bench clean
+.PHONY: run demo test validate bench paper clean
 
 $(BIN)/python:
 	$(PY) -m venv $(VENV)
@@ -28,6 +29,16 @@ test: $(VENV)/.installed
 
 validate: $(VENV)/.installed
 	$(BIN)/python -m pytest -q -m validation
+
+# the paper's runs, its convergence series and the report (hours: `sphflume check` says how long)
+DEV := cases/laminar-d020-developed.toml
+paper: $(VENV)/.installed
+	$(BIN)/sphflume study sweep --table cases/paper.csv --out results/paper
+	$(BIN)/sphflume study convergence $(DEV) --dx 0.01 0.005 0.0025 --out results/paper-dx
+	$(BIN)/sphflume study convergence $(DEV) --dt 4e-4 2e-4 1e-4 --set run.t_end=14 \
+	  --set output.average_window=1.5 \
+	  --restart-from results/paper-dx/dx0.005/checkpoint.npz --out results/paper-dt
+	$(BIN)/sphflume report results/paper results/paper-dx results/paper-dt --out results/report
 
 bench: $(VENV)/.installed
 	$(BIN)/python benchmarks/throughput.py

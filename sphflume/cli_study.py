@@ -18,7 +18,8 @@ def add_parsers(sub):
     cv.add_argument("--dt", type=float, nargs="+", default=None, metavar="S")
     sw = kinds.add_parser("sweep", help="the Cartesian product of --vary lists, or the rows "
                           "of a --table CSV")
-    sw.add_argument("case")
+    sw.add_argument("case", nargs="?", default=None,
+                    help="case file (with --table: optional, when the table has a case column)")
     sw.add_argument("--vary", action="append", default=[], metavar="KEY=V1,V2,...")
     sw.add_argument("--table", default=None, metavar="CSV",
                     help="one run per row; the header names case fields (section.key)")
@@ -60,11 +61,14 @@ def _plan(args):
     else:
         if bool(args.vary) == bool(args.table):
             raise ValueError("study sweep: give --vary (repeatable) or --table, one of them")
+        if args.case is None and not args.table:
+            raise ValueError("study sweep: a case file is needed with --vary")
         plan.update(vary=list(args.vary), table=args.table)
     if args.restart_from and not Path(args.restart_from).is_file():
         raise ValueError(f"--restart-from = {args.restart_from!r}: no such file")
-    name = Path(args.case).stem + ("-" + ("dx" if args.dx else "dt") if args.kind == "convergence"
-                                   else "-sweep")
+    name = (Path(args.case or args.table).stem
+            + ("-" + ("dx" if args.dx else "dt") if args.kind == "convergence" else
+               "-sweep" if args.case else ""))
     return plan, Path(args.out or Path("results") / name)
 
 

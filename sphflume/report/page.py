@@ -169,6 +169,10 @@ def study_blocks(folder):
     conv_path = d / "convergence.json"
     if conv_path.is_file():
         blocks += _convergence_blocks(d, Source(folder, "convergence.json"))
+    elif st.data.get("kind") == "sweep":  # each run of a sweep is a result of its own
+        for r in runs:
+            if (d / r["folder"] / "summary.json").is_file():
+                blocks += run_blocks(d / r["folder"])
     return blocks
 
 

@@ -6,6 +6,7 @@ Every case is validated before any run starts."""
 import itertools
 import re
 from dataclasses import dataclass
+from pathlib import Path
 
 from ..case import Case, CaseError, load, parse_value
 
@@ -52,11 +53,16 @@ def _toml(v):
 
 def _planned(case_path, base_set, field_sets):
     runs = [PlannedRun(run_name(f), f, _resolve(case_path, base_set, f)) for f in field_sets]
+    _distinct(runs)
+    return runs
+
+
+def _distinct(runs):
     names = [r.name for r in runs]
     dup = sorted({n for n in names if names.count(n) > 1})
     if dup:
-        raise StudyError(f"runs {', '.join(dup)}: the same case twice; allowed: distinct values")
-    return runs
+        raise StudyError(f"runs {', '.join(dup)}: one folder name twice; allowed: distinct "
+                         "values (or distinct names in a `name` column)")
 
 
 def parse_vary(item):
@@ -87,21 +93,31 @@ def sweep_runs(case_path, varies, base_set=()):
 
 def table_runs(case_path, csv_path, base_set=()):
     """One run per row of a CSV whose header names case fields (section.key); an
-    optional `name` column names the folders."""
+    optional `name` column names the folders and an optional `case` column gives each
+    row its own case file (relative to the CSV's folder), so that one table can hold a
+    paper's worth of cases."""
     import pandas as pd
     try:
         table = pd.read_csv(csv_path, dtype=str, keep_default_na=False)
     except (OSError, ValueError) as e:
         raise StudyError(f"--table = {str(csv_path)!r}: cannot be read ({e})") from None
-    cols = [c for c in table.columns if c != "name"]
+    cols = [c for c in table.columns if c not in ("name", "case")]
     bad = [c for c in cols if c.count(".") != 1]
-    if bad or table.empty:
-        raise StudyError(f"--table = {str(csv_path)!r}: needs rows and a header of case fields "
-                         f"(section.key){'; not fields: ' + ', '.join(bad) if bad else ''}")
-    sets = [{c: parse_value(row[c]) for c in cols if row[c] != ""} for _, row in table.iterrows()]
-    runs = _planned(case_path, base_set, sets)
-    if "name" in table.columns:
-        runs = [PlannedRun(n or r.name, r.fields, r.case) for n, r in zip(table["name"], runs)]
+    if bad or table.empty or (case_path is None and "case" not in table.columns):
+        raise StudyError(f"--table = {str(csv_path)!r}: needs rows, a header of case fields "
+                         "(section.key), and a case file or a `case` column"
+                         f"{'; not fields: ' + ', '.join(bad) if bad else ''}")
+    runs = []
+    for _, row in table.iterrows():
+        fields = {c: parse_value(row[c]) for c in cols if row[c] != ""}
+        path = case_path
+        if row.get("case", ""):
+            path = Path(csv_path).parent / row["case"]
+        case = _resolve(path, base_set, fields)
+        name = row.get("name", "") or (run_name(fields) if case_path else
+                                       case.case.name + ("_" + run_name(fields) if fields else ""))
+        runs.append(PlannedRun(name, fields, case))
+    _distinct(runs)
     return runs
 
 
