@@ -150,3 +150,24 @@ def test_a_study_on_a_local_dask_cluster_survives_a_killed_worker(tmp_path, one_
     assert "3 finished before (skipped)" in lines[-1] or any(
         "3 finished before (skipped)" in s for s in lines[-3:])
     assert [r["status"] for r in again["runs"]] == ["finished"] * 3
+
+
+def test_the_paper_s_table_names_a_case_file_a_row():
+    runs = table_runs(None, ROOT / "cases" / "paper.csv")
+    assert [r.name for r in runs][:3] == ["laminar-d010", "laminar-d020", "turbulent-d010"]
+    assert {r.case.case.name for r in runs} == {r.name for r in runs}
+    assert len(runs) == 11 and all((ROOT / "cases" / f"{r.name}.toml").is_file() for r in runs)
+
+
+def test_study_resume_reads_the_plan_from_study_json(tmp_path):
+    """A stopped study is taken up from its study.json (here: everything finished, so
+    the resume skips every run and exits 0)."""
+    plan = dict(kind="sweep", case=str(CASE), set=SMALL + ["run.t_end=0.05"],
+                vary=["flow.depth=0.1,0.11"])
+    make_study(plan, tmp_path, workers=1, echo=lambda s: None)
+    p = subprocess.run([sys.executable, "-m", "sphflume.cli", "study", "resume", str(tmp_path)],
+                       capture_output=True, text=True, cwd=ROOT)
+    assert p.returncode == 0, p.stderr
+    assert "2 finished before (skipped)" in p.stdout and "2 of 2 runs finished" in p.stdout
+    saved = json.loads((tmp_path / "study.json").read_text())
+    assert len(saved["invocations"]) == 2 and saved["invocations"][1]["runs_made"] == []
