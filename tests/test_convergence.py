@@ -30,3 +30,29 @@ def test_uneven_resolutions_use_eq_22():
     h = np.array([4e-4, 3e-4, 1e-4])
     u = [np.full(40, 1.0) + 100 * hh for hh in h]
     assert convergence.order(h, u)[0] == pytest.approx(1.0, rel=1e-9)
+
+
+def test_a_series_of_profile_tables_gives_its_order_on_the_common_depth():
+    """Three profile.csv tables sampled at their own rows y = (k + 1/2) dx with an error
+    C dx^1.25 s(y): the series' CR is 1.25, the points lie where every run has rows, the
+    Richardson profile is the law there to a tenth of the finest run's error, and each run's error against it is its own."""
+    import pandas as pd
+    d, p = 0.2, 1.25
+    dxs = [0.01, 0.005, 0.0025]
+    tables = []
+    for dx in dxs:
+        y = (np.arange(round(d / dx)) + 0.5) * dx
+        law = laminar_profile(y, d, 0.3)
+        tables.append(pd.DataFrame({"y_m": y, "u_m_per_s": law + 2.0 * dx ** p * np.sin(np.pi * y / d),
+                                    "u_ref_m_per_s": law}))
+    c = convergence.study_order("numerics.dx", dxs, tables, d, ["a", "b", "c"])
+    assert c["points"] == 40 and c["y_range_m"] == pytest.approx([0.005, 0.195])
+    # linear interpolation of a smooth profile adds an error of order dx^2: CR within 2%
+    assert c["CR"] == pytest.approx(p, rel=0.02)
+    yc = np.asarray(c["y_m"])
+    exact = laminar_profile(yc, d, 0.3)
+    finest = np.abs(np.asarray(c["u_m_per_s"][2]) - exact).max()
+    # the extrapolation removes the dx^1.25 error; what is left is the interpolation's
+    assert np.abs(np.asarray(c["u_richardson_m_per_s"]) - exact).max() < 0.1 * finest
+    errors = [r["l2_vs_law"] for r in c["runs"]]
+    assert errors[0] / errors[1] == pytest.approx(2 ** p, rel=0.03)

@@ -7,10 +7,10 @@ import numpy as np
 POINTS = 40  # the paper's "40 points from each subfigure"
 
 
-def on_common_points(y, u, depth, n=POINTS):
-    """A profile resampled at n points (k + 1/2) d / n over the depth (linear between
-    its samples, held at its end values beyond them); returns (y_common, u)."""
-    yc = (np.arange(n) + 0.5) * depth / n
+def on_common_points(y, u, depth, n=POINTS, bottom=0.0):
+    """A profile resampled at n points bottom + (k + 1/2) (d - bottom) / n (linear
+    between its samples, held at its end values beyond them); returns (y_common, u)."""
+    yc = bottom + (np.arange(n) + 0.5) * (depth - bottom) / n
     y, u = np.asarray(y, float), np.asarray(u, float)
     ok = np.isfinite(u)
     return yc, np.interp(yc, y[ok], u[ok])
@@ -47,10 +47,15 @@ def study_order(parameter, values, profiles, depth, names):
     runs' profile.csv) at resolutions `values` (largest first). On the 40 common points:
     E and CR of each consecutive three (the last is the finest, the study's CR), the
     Richardson profile from the finest three, and each run's relative L2 error against
-    it and against the analytical law."""
-    on = [on_common_points(p["y_m"], p["u_m_per_s"], depth) for p in profiles]
+    it and against the analytical law. The points span the part of the depth every
+    run samples (from the coarsest run's first row, dx/2 above the bed, to its top row),
+    so that no profile is extrapolated."""
+    lo = max(float(np.min(p["y_m"])) for p in profiles)
+    hi = min(float(np.max(p["y_m"])) for p in profiles)
+    on = [on_common_points(p["y_m"], p["u_m_per_s"], hi, bottom=lo) for p in profiles]
     y, u = on[0][0], [x[1] for x in on]
-    law = on_common_points(profiles[-1]["y_m"], profiles[-1]["u_ref_m_per_s"], depth)[1]
+    law = on_common_points(profiles[-1]["y_m"], profiles[-1]["u_ref_m_per_s"], hi,
+                           bottom=lo)[1]
     triples = []
     for i in range(len(values) - 2):
         cr, e01, e12 = order(values[i:i + 3], u[i:i + 3])
@@ -62,7 +67,8 @@ def study_order(parameter, values, profiles, depth, names):
                  l2_vs_richardson=(_relative_l2(ui, extrapolated)
                                    if extrapolated is not None else None))
             for n, h, ui in zip(names, values, u)]
-    return dict(parameter=parameter, points=int(y.size), depth_m=float(depth), CR=cr,
+    return dict(parameter=parameter, points=int(y.size), depth_m=float(depth),
+                y_range_m=[lo, hi], CR=cr,
                 E=[t["E_coarse"] for t in triples] + [triples[-1]["E_fine"]],
                 triples=triples, runs=runs, y_m=y.tolist(), u_m_per_s=[x.tolist() for x in u],
                 u_law_m_per_s=law.tolist(),
