@@ -80,6 +80,7 @@ def study(args):
         print(f"sphflume: bad input: --threads-per-run = {args.threads_per_run}: allowed 1 or more",
               file=sys.stderr)
         return 2
+    out = "DIR"
     try:
         plan, out = _plan(args)
         record = make_study(plan, out, args.scheduler, args.threads_per_run, args.workers,
@@ -90,6 +91,10 @@ def study(args):
     except OSError as e:  # an unreachable scheduler, a full disk
         print(f"sphflume: study failed: {type(e).__name__}: {e}", file=sys.stderr)
         return 3
+    except KeyboardInterrupt:  # the cluster is closed; each run keeps its last checkpoint
+        print(f"sphflume: study interrupted; `sphflume study resume {out}` goes on from the "
+              "runs' checkpoints", file=sys.stderr)
+        return 130
     bad = [r for r in record["runs"] if r["status"] != "finished"]
     print(f"sphflume study: {len(record['runs']) - len(bad)} of {len(record['runs'])} runs "
           f"finished, wall {record['wall_time_s']:.1f} s (the runs' own wall times add up to "
