@@ -6,6 +6,7 @@ cheap: it skips a finished run and resumes an interrupted one from its checkpoin
 import contextlib
 import logging
 import os
+import warnings
 
 
 def run_task(case, folder, restart_from=None):
@@ -35,8 +36,11 @@ def client(scheduler=None, workers=1):
         with Client(scheduler, timeout="20s") as c:
             yield c
         return
-    with LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
-                      silence_logs=logging.ERROR) as cluster, Client(cluster) as c:
+    with warnings.catch_warnings():  # "port 8787 in use": the address taken instead is printed
+        warnings.filterwarnings("ignore", message="Port .* is already in use")
+        cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
+                               silence_logs=logging.ERROR)
+    with cluster, Client(cluster) as c:
         yield c
 
 

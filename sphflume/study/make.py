@@ -58,7 +58,7 @@ def make_study(plan, out, scheduler=None, threads_per_run=1, workers=None, echo=
     output.write_json(out / RECORD, record)
     skipped = len(runs) - len(todo)
     resumed = sum(states[r.name] == "checkpointed" for r in todo)
-    echo(f"study: {len(runs)} runs in {out}/: {skipped} finished before (skipped), "
+    echo(f"study: {_n(len(runs), 'run')} in {out}/: {skipped} finished before (skipped), "
          f"{resumed} to resume from their checkpoints, {len(todo) - resumed} to run")
     t0 = time.perf_counter()
     results = _on_dask(record, inv, runs, todo, out, scheduler, threads_per_run, workers,
@@ -78,6 +78,10 @@ def make_study(plan, out, scheduler=None, threads_per_run=1, workers=None, echo=
     return record
 
 
+def _n(count, noun):
+    return f"{count} {noun}{'' if count == 1 else 's'}"
+
+
 def _previous(out):
     """The study.json already in the folder ({} if none or unreadable)."""
     try:
@@ -95,7 +99,7 @@ def _on_dask(record, inv, runs, todo, out, scheduler, threads_per_run, workers, 
         info = c.scheduler_info()
         inv.update(scheduler=c.scheduler.address, dashboard=c.dashboard_link,
                    workers=len(info.get("workers", {})), threads_per_run=threads_per_run)
-        echo(f"dask: scheduler {inv['scheduler']}, {inv['workers']} workers, "
+        echo(f"dask: scheduler {inv['scheduler']}, {_n(inv['workers'], 'worker')}, "
              f"{threads_per_run} thread(s) a run; dashboard {inv['dashboard']}")
 
         def progress(counts, results, running):
