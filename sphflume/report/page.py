@@ -79,7 +79,7 @@ def run_blocks(folder):
     s = Source(folder, "summary.json")
     name = case.case.name
     blocks = [("h2", f"Run {name} ({d})", f"run-{d.name}"),
-              ("p", case.case.description or "")]
+              ("p", (case.case.description or "") + ". " + _against_shipped(case))]
     blocks.append(("table", ("run", "value"), _meta_rows(s, [
         ("status", "status"), ("simulated time (s)", "t_end_s"), ("steps", "steps"),
         ("particles", "particles_total"), ("wall time (s)", "wall_time_s"),
@@ -111,6 +111,29 @@ def run_blocks(folder):
     blocks.append(("table", ("result", "this run", "Tan et al. (2015)"), results))
     blocks += _run_figures(d, case, s)
     return blocks
+
+
+def _against_shipped(case):
+    """How the run's case stands to the shipped case file of its name: the command that
+    makes it again, with the fewest --set (fields that follow from others left out)."""
+    from ..case import CaseError, load
+    from ..study.folders import differences
+    shipped = Path(__file__).resolve().parents[2] / "cases" / f"{case.case.name}.toml"
+    if not shipped.is_file():
+        return "Not a shipped case."
+    try:
+        sets = {k: v for k, _, v in differences(load(shipped), case)}
+        for key in list(sets):
+            fewer = {k: v for k, v in sets.items() if k != key}
+            try:
+                if not differences(load(shipped, fewer), case):
+                    sets = fewer
+            except CaseError:
+                pass
+    except CaseError:
+        return "Not a shipped case."
+    line = " ".join(f"--set {k}={fmt(v)}" for k, v in sets.items())
+    return f"Made again by `sphflume run cases/{shipped.name}{' ' + line if line else ''}`."
 
 
 def _run_figures(d, case, s):

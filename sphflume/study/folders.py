@@ -22,13 +22,24 @@ def _shown(v):
     return f"{v:.12g}" if isinstance(v, float) else repr(v)
 
 
-def _difference(a, b):
+def differences(a, b):
+    """The fields in which cases a and b differ (run.threads aside): [(key, in a, in b)]."""
+    a, b = _comparable(a), _comparable(b)
+    out = []
     for sec in sorted(set(a) | set(b)):
         for key in sorted(set(a.get(sec, {})) | set(b.get(sec, {}))):
             va, vb = a.get(sec, {}).get(key), b.get(sec, {}).get(key)
             if va != vb:
-                return f"{sec}.{key} = {_shown(va)} there, {_shown(vb)} here"
-    return None
+                out.append((f"{sec}.{key}", va, vb))
+    return out
+
+
+def _difference(a, b):
+    diff = differences(a, b)
+    if not diff:
+        return None
+    key, va, vb = diff[0]
+    return f"{key} = {_shown(va)} there, {_shown(vb)} here"
 
 
 def summary_of(folder):
@@ -49,7 +60,7 @@ def state(folder, case):
         there = load(d / "case.toml")
     except CaseError as e:
         raise StudyError(f"{d}/: its case.toml cannot be used ({e}); move the folder away") from None
-    diff = _difference(_comparable(there), _comparable(case))
+    diff = _difference(there, case)
     if diff:
         raise StudyError(f"{d}/ holds a run of another case ({diff}); choose another --out "
                          "or move the folder away")
