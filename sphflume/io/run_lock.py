@@ -45,3 +45,13 @@ class FolderLock:
             os.close(self.fd)  # closing the descriptor releases the flock
             self.fd = None
         return False
+
+
+def in_use(folder):
+    """Whether another live process holds the folder's lock (taken and given back at
+    once if not)."""
+    try:
+        with FolderLock(folder):
+            return False
+    except FolderBusy:
+        return True

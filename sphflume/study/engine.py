@@ -6,20 +6,29 @@ cheap: it skips a finished run and resumes an interrupted one from its checkpoin
 import contextlib
 import logging
 import os
+import time
 import warnings
 
 
-def run_task(case, folder, restart_from=None):
+def run_task(case, folder, restart_from=None, wait_s=10.0):
     """One run of a study, in a Dask worker: skipped if finished there, resumed from
-    its checkpoint if interrupted (a worker that died), else run; returns its summary."""
+    its checkpoint if interrupted (a worker that died), else run; a run that another
+    process is making is waited for. Returns its summary."""
     from ..api import run
+    from ..io.run_lock import FolderBusy
     from .folders import state, summary_of
-    st = state(folder, case)
-    if st in ("finished", "failed"):
-        return summary_of(folder)
-    resume = st == "checkpointed"
-    return run(case, folder, quiet=True, resume=resume, force=st == "started",
-               restart_from=None if resume else restart_from).summary
+    while True:
+        st = state(folder, case)
+        if st in ("finished", "failed"):
+            return summary_of(folder)
+        if st != "busy":
+            resume = st == "checkpointed"
+            try:
+                return run(case, folder, quiet=True, resume=resume, force=st == "started",
+                           restart_from=None if resume else restart_from).summary
+            except FolderBusy:  # taken between the look and the run
+                pass
+        time.sleep(wait_s)
 
 
 def local_workers(threads_per_run, runs):
@@ -45,15 +54,15 @@ def client(scheduler=None, workers=1):
 
 
 def execute(dask_client, jobs, on_progress, poll_s=2.0):
-    """Run jobs [(key, case, folder, restart_from)] on the client; on_progress(counts,
+    """Run jobs [(key, case, folder, restart_from)] on the client, submitted and
+    prioritised in the order given; on_progress(counts,
     results, running) is called whenever a run starts or ends, with counts of done,
     running and waiting runs, the results so far {key: summary or an error string} and
     the keys running now. Returns the results."""
     from dask.distributed import wait
     futures = {dask_client.submit(run_task, case, folder, restart, key=key, pure=False,
                                   retries=1, priority=-rank): key
-               for rank, (key, case, folder, restart) in
-               enumerate(sorted(jobs, key=_cost, reverse=True))}
+               for rank, (key, case, folder, restart) in enumerate(jobs)}
     folders = {key: folder for key, _, folder, _ in jobs}
     results, last = {}, None
     pending = set(futures)
@@ -83,11 +92,9 @@ def _running(key, folders, held):
     return key in held and summary_of(folders[key]).get("status") == "running"
 
 
-def _cost(job):
-    """Particle-steps of a run, roughly: the longest runs start first (a study of
-    unequal runs ends sooner): the costliest is submitted first, with the highest priority."""
+def cost(case):
+    """Particle-steps of a run, roughly (to start the longest runs first)."""
     from ..case.preflight import adaptive_dt_estimate
-    case = job[1]
     dt = case.numerics.dt if case.numerics.dt != "auto" else adaptive_dt_estimate(case)
     return case.run.t_end / dt * case.flow.depth / case.numerics.dx ** 2
 

@@ -6,6 +6,7 @@ from pathlib import Path
 
 from ..case import CaseError, load
 from ..io import checkpoint
+from ..io.run_lock import in_use
 from .plan import StudyError
 
 IGNORED = {("run", "threads")}  # a run setting, not part of what the run computes
@@ -51,8 +52,9 @@ def summary_of(folder):
 
 
 def state(folder, case):
-    """'new', 'finished', 'failed', 'checkpointed' (to resume) or 'started' (no
-    checkpoint yet: to start again); a folder holding another case raises StudyError."""
+    """'new', 'finished', 'failed', 'busy' (another process runs it now),
+    'checkpointed' (to resume) or 'started' (no checkpoint yet: to start again); a
+    folder holding another case raises StudyError."""
     d = Path(folder)
     if not (d / "case.toml").is_file():
         return "new"
@@ -65,6 +67,8 @@ def state(folder, case):
         raise StudyError(f"{d}/ holds a run of another case ({diff}); choose another --out "
                          "or move the folder away")
     status = summary_of(d).get("status")
+    if status == "running" and in_use(d):
+        return "busy"
     if status in ("finished", "failed"):  # a failed run fails again: it is reported, not redone
         return status
     if any((d / n).is_file() for n in (checkpoint.NAME, checkpoint.PREVIOUS)):

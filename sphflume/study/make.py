@@ -58,9 +58,14 @@ def make_study(plan, out, scheduler=None, threads_per_run=1, workers=None, echo=
     output.write_json(out / RECORD, record)
     skipped = len(runs) - len(todo)
     resumed = sum(states[r.name] == "checkpointed" for r in todo)
+    busy = sum(states[r.name] == "busy" for r in todo)
     echo(f"study: {_n(len(runs), 'run')} in {out}/: {skipped} finished before (skipped), "
-         f"{resumed} to resume from their checkpoints, {len(todo) - resumed} to run")
+         f"{resumed} to resume from their checkpoints, {len(todo) - resumed - busy} to run"
+         + (f", {busy} being made by another process (waited for)" if busy else ""))
     t0 = time.perf_counter()
+    # the costliest first (a study of unequal runs ends sooner); runs another process
+    # is making last (their tasks only wait)
+    todo.sort(key=lambda r: (states[r.name] == "busy", -engine.cost(r.case)))
     results = _on_dask(record, inv, runs, todo, out, scheduler, threads_per_run, workers,
                        echo) if todo else {}
     inv["wall_time_s"] = round(time.perf_counter() - t0, 3)
