@@ -31,14 +31,19 @@ def velocity_field(field, title):
     fig, ax = plt.subplots(figsize=(10, 3.2))
     levels = np.linspace(np.nanmin(u), np.nanmax(u), 21)
     cs = ax.contourf(x, y, u, levels=levels, cmap="viridis")
-    fig.colorbar(cs, ax=ax, label="u (m/s)", pad=0.01)
+    fig.colorbar(cs, ax=ax, label="u (m/s)", pad=0.01, format="%.2f")
     sx, sy = max(1, x.size // 40), max(1, y.size // 12)
     X, Y = np.meshgrid(x[::sx], y[::sy])
     ax.quiver(X, Y, u[::sy, ::sx], v[::sy, ::sx], color="w", scale_units="xy",
               angles="xy", width=0.0015)
+    bottom = float(np.nanmin(y))
     if "bed_x" in field:
-        ax.fill_between(field["bed_x"], field["bed_y"], np.nanmin(field["bed_y"]) - 0.02,
-                        color="0.4")
+        bx = np.clip(np.asarray(field["bed_x"], float), x[0], x[-1])
+        by = np.asarray(field["bed_y"], float)
+        bottom = min(bottom, float(by[(bx > x[0]) & (bx < x[-1])].min(initial=by.max())))
+        ax.fill_between(bx, by, bottom - 0.02, color="0.4")
+    ax.set_xlim(x[0], x[-1])
+    ax.set_ylim(bottom - 0.02, float(np.nanmax(y)) + 0.01)
     ax.set_xlabel("x (m)")
     ax.set_ylabel("y (m)")
     ax.set_title(title, fontsize=9)
