@@ -4,6 +4,7 @@
 `sphflume study resume DIR`, and `sphflume report RUN_OR_STUDY ... --out DIR`."""
 
 import json
+import os
 import sys
 from pathlib import Path
 
@@ -51,11 +52,15 @@ def _plan(args):
     if args.kind == "resume":
         p = Path(args.dir) / "study.json"
         try:
-            return json.loads(p.read_text())["plan"], Path(args.dir)
+            plan = json.loads(p.read_text())["plan"]
         except (OSError, ValueError, KeyError) as e:
             raise ValueError(f"study resume = {args.dir!r}: no readable study.json ({e})") from None
+        for key in ("case", "table", "restart_from"):  # as given, from where it was given
+            if plan.get(key) and not Path(plan[key]).is_absolute():
+                plan[key] = str(Path(plan.get("cwd", ".")) / plan[key])
+        return plan, Path(args.dir)
     plan = dict(kind=args.kind, case=args.case, set=list(args.set),
-                restart_from=args.restart_from)
+                restart_from=args.restart_from, cwd=os.getcwd())
     if args.kind == "convergence":
         plan.update(dx=args.dx, dt=args.dt)
     else:
