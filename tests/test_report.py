@@ -10,7 +10,7 @@ from pathlib import Path
 import numba
 import pytest
 
-from sphflume.report.page import fmt, lookup
+from sphflume.report.page import fmt, lookup, slug
 from sphflume.report.render import write_report
 from sphflume.study.make import make_study
 
@@ -86,10 +86,10 @@ def test_the_report_embeds_every_figure_and_every_number_is_its_source_s(study, 
     page = _Page()
     page.feed(html.read_text())
     assert not page.external  # self-contained: nothing to fetch
-    expected = {f"fig-{run_dir.name}-{name}" for name, f in [
+    expected = {f"fig-{slug(run_dir)}-{name}" for name, f in [
         ("flow-field", "flow_field.npz"), ("profile", "profile.csv"),
         ("inflow-pressure", "inflow_pressure.csv")] if (run_dir / f).is_file()}
-    expected |= {f"fig-{out.name}-convergence"}
+    expected |= {f"fig-{slug(out)}-convergence"}
     assert len(expected) >= 3 and expected <= set(page.figures)
     assert all(png.startswith(PNG) and len(png) > 5000 for png in page.figures.values())
     assert len(page.numbers) >= 20

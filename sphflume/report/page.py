@@ -3,6 +3,7 @@ built from run folders and study folders; render.py writes it as HTML or Markdow
 Every number in a table is a Num that names the file and key it was read from."""
 
 import json
+import re
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -19,6 +20,13 @@ class Num:
 
     def text(self):
         return fmt(self.value)
+
+
+def slug(folder):
+    """A name for a folder's anchors and figure files: its last two path parts
+    (`laminar-d020-dx/dx0.01` -> `laminar-d020-dx-dx0.01`), or one if it has one."""
+    parts = [p for p in Path(folder).parts if p not in ("/", ".", "..")][-2:]
+    return re.sub(r"[^A-Za-z0-9._-]", "-", "-".join(parts))
 
 
 def fmt(v):
@@ -78,7 +86,7 @@ def run_blocks(folder):
     case = load(d / "case.toml")
     s = Source(folder, "summary.json")
     name = case.case.name
-    blocks = [("h2", f"Run {name} ({d})", f"run-{d.name}"),
+    blocks = [("h2", f"Run {name} ({d})", f"run-{slug(d)}"),
               ("p", (case.case.description or "") + ". " + _against_shipped(case))]
     blocks.append(("table", ("run", "value"), _meta_rows(s, [
         ("status", "status"), ("simulated time (s)", "t_end_s"), ("steps", "steps"),
@@ -142,7 +150,7 @@ def _run_figures(d, case, s):
     if (d / "flow_field.npz").is_file():
         with np.load(d / "flow_field.npz") as z:
             field = {k: z[k] for k in z.files}
-        out.append(("figure", f"{d.name}-flow-field", figures.velocity_field(
+        out.append(("figure", f"{slug(d)}-flow-field", figures.velocity_field(
             field, f"{name}: time-averaged u and velocity vectors"),
             "Figs. 2, 3, 5: velocity contours and vectors of the time-averaged flow"))
     profile = pd.read_csv(d / "profile.csv") if (d / "profile.csv").is_file() else {}
@@ -152,15 +160,15 @@ def _run_figures(d, case, s):
                                       f"{s.data.get('profile_section_x_m', 0):.2f} m", law,
                                       s.data.get("fitted_m"))
         which = "Figs. 6, 7, A1" if case.turbulent else "Fig. 4"
-        out.append(("figure", f"{d.name}-profile", fig,
+        out.append(("figure", f"{slug(d)}-profile", fig,
                     f"{which}: time-averaged velocity profile at the section against {law}"))
     tables = sorted(((float(p.stem[2:]), pd.read_csv(p)) for p in (d / "sections").glob("x_*.csv")),
                     key=lambda t: t[0]) if (d / "sections").is_dir() else []
     if tables:
-        out.append(("figure", f"{d.name}-sections", figures.sections(tables, f"{name}: sections"),
+        out.append(("figure", f"{slug(d)}-sections", figures.sections(tables, f"{name}: sections"),
                     "Fig. A3: time-averaged u at the sections over the bed"))
     if (d / "inflow_pressure.csv").is_file():
-        out.append(("figure", f"{d.name}-inflow-pressure", figures.inflow_pressure(
+        out.append(("figure", f"{slug(d)}-inflow-pressure", figures.inflow_pressure(
             pd.read_csv(d / "inflow_pressure.csv"), f"{name}: inflow pressure"),
             "Fig. A4: pressure on the inflow line against hydrostatic"))
     return out
@@ -176,7 +184,7 @@ def study_blocks(folder):
     how = "; ".join(f"{len(i['runs_made'])} runs on {i.get('workers')} Dask workers of "
                     f"{i.get('scheduler')} ({i.get('threads_per_run')} thread(s) a run)"
                     for i in made)
-    blocks = [("h2", f"Study {d.name} ({st.data.get('kind')})", f"study-{d.name}"),
+    blocks = [("h2", f"Study {d.name} ({st.data.get('kind')})", f"study-{slug(d)}"),
               ("p", f"Case {st.data.get('plan', {}).get('case')}, {len(runs)} runs: "
                     f"{how or 'none made by the study'}.")]
     rows = []
@@ -212,7 +220,7 @@ def _convergence_blocks(d, cv):
             rows.append((f"{r['name']}: L2 against the Richardson profile", n, ""))
     sym = "Figs. 8 and 10" if c["parameter"].endswith("dx") else "Fig. 9"
     return [("table", ("convergence", "this study", "Tan et al. (2015)"), rows),
-            ("figure", f"{d.name}-convergence", figures.convergence_figure(c),
+            ("figure", f"{slug(d)}-convergence", figures.convergence_figure(c),
              f"{sym}: profiles of the series on {c['points']} points over the depth, their "
              "differences, and the near-bed region")]
 
