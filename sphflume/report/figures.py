@@ -100,6 +100,9 @@ def convergence_figure(conv):
         ax.plot(u[i] - u[i + 1], y, "o-", ms=3, lw=0.8,
                 label=f"{sym} {a:g} - {b:g}: E = {conv['E'][i]:.2e} m/s")
     ax.axvline(0, color="0.5", lw=0.8)
+    from matplotlib.ticker import MaxNLocator
+    ax.xaxis.set_major_locator(MaxNLocator(5))
+    ax.ticklabel_format(axis="x", style="sci", scilimits=(-2, 2))
     ax.set_xlabel("difference of consecutive runs (m/s)")
     ax.set_title("(b) differences E (eqs. 22-27)", fontsize=9)
     ax.legend(fontsize=7)
