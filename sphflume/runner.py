@@ -14,7 +14,7 @@ import tomli_w
 from . import __version__
 from .case import warnings_for
 from .io import checkpoint, output
-from .io.provenance import provenance
+from .io.provenance import commit, provenance
 from .io.run_lock import FolderLock
 from .io.run_log import Progress, RunLog
 from .post.profiles import profile_errors
@@ -119,6 +119,7 @@ class Runner:
         self.t0 = time.perf_counter()
         self.key = checkpoint.case_key(case, self.sim)
         self.started = time.time()  # files older than this were not written by this run
+        self.commit = commit()  # the code that runs, should the checkout change meanwhile
 
     def start(self, resume, restart, log):
         if resume:
@@ -235,7 +236,7 @@ class Runner:
         if reason:
             s["reason"] = reason
         s.update({k: float(f"{v:.10g}") for k, v in s.items() if isinstance(v, float)})
-        s["provenance"] = provenance(_threads_in_use())
+        s["provenance"] = provenance(_threads_in_use(), self.commit)
         s["files_written"] = self.files_written()
         output.write_json(self.out / "summary.json", s)
         return s

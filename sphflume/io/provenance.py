@@ -36,11 +36,13 @@ def _cpu():
     return platform.processor() or platform.machine()
 
 
-def provenance(threads):
-    """summary.json's `provenance`: version, commit, host, CPU, cores, threads, Python,
-    and when the record was made (UTC)."""
+def provenance(threads, source_commit=None):
+    """summary.json's `provenance`: version, commit (`source_commit`, taken when the run
+    started, or now), host, CPU, cores, threads, Python, and when the record was made
+    (UTC)."""
     from .. import __version__
-    return dict(sphflume=__version__, commit=commit(), host=platform.node(), cpu=_cpu(),
+    return dict(sphflume=__version__, commit=source_commit or commit(), host=platform.node(),
+                cpu=_cpu(),
                 cores=os.cpu_count(), threads=int(threads),
                 python=sys.version.split()[0],
                 date=datetime.now(timezone.utc).strftime("%Y-%m-%dT%H:%M:%SZ"))
