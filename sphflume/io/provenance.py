@@ -42,7 +42,6 @@ def provenance(threads, source_commit=None):
     (UTC)."""
     from .. import __version__
     return dict(sphflume=__version__, commit=source_commit or commit(), host=platform.node(),
-                cpu=_cpu(),
-                cores=os.cpu_count(), threads=int(threads),
+                cpu=_cpu(), cores=os.cpu_count(), threads=int(threads),
                 python=sys.version.split()[0],
                 date=datetime.now(timezone.utc).strftime("%Y-%m-%dT%H:%M:%SZ"))
