@@ -48,7 +48,7 @@ def client(scheduler=None, workers=1):
     with warnings.catch_warnings():  # "port 8787 in use": the address taken instead is printed
         warnings.filterwarnings("ignore", message="Port .* is already in use")
         cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
-                               silence_logs=logging.ERROR)
+                               silence_logs=logging.CRITICAL)
     with cluster, Client(cluster) as c:
         yield c
 
