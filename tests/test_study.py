@@ -171,3 +171,20 @@ def test_study_resume_reads_the_plan_from_study_json(tmp_path):
     assert "2 finished before (skipped)" in p.stdout and "2 of 2 runs finished" in p.stdout
     saved = json.loads((tmp_path / "study.json").read_text())
     assert len(saved["invocations"]) == 2 and saved["invocations"][1]["runs_made"] == []
+
+
+def test_a_study_with_a_later_end_runs_its_runs_on(tmp_path):
+    """The same study asked for a later run.t_end goes on from each run's checkpoint
+    (as `sphflume resume --t-end`) instead of refusing the folders or starting again."""
+    plan = dict(kind="sweep", case=str(CASE), set=SMALL + ["run.t_end=0.1"],
+                vary=["flow.depth=0.1"])
+    first = make_study(plan, tmp_path, workers=1, echo=lambda s: None)
+    assert first["runs"][0]["t_end_s"] == pytest.approx(0.1, abs=2e-3)
+    lines = []
+    plan["set"] = SMALL + ["run.t_end=0.2"]
+    later = make_study(plan, tmp_path, workers=1, echo=lines.append)
+    assert "1 to resume (or run on)" in lines[0]
+    r = later["runs"][0]
+    assert r["status"] == "finished" and r["resumed"] == 1
+    assert r["t_end_s"] == pytest.approx(0.2, abs=2e-3)
+    assert C.load(tmp_path / r["folder"] / "case.toml").run.t_end == 0.2

@@ -8,6 +8,7 @@ import logging
 import os
 import time
 import warnings
+from pathlib import Path
 
 
 def run_task(case, folder, restart_from=None, wait_s=10.0):
@@ -21,6 +22,11 @@ def run_task(case, folder, restart_from=None, wait_s=10.0):
         st = state(folder, case)
         if st in ("finished", "failed"):
             return summary_of(folder)
+        if st == "extend":  # the planned, longer case takes the folder's place
+            import tomli_w
+            from ..io import output
+            output.write_text(Path(folder) / "case.toml", tomli_w.dumps(case.to_dict()))
+            st = "checkpointed"
         if st != "busy":
             resume = st == "checkpointed"
             try:

@@ -10,6 +10,9 @@ from ..io.run_lock import in_use
 from .plan import StudyError
 
 IGNORED = {("run", "threads")}  # a run setting, not part of what the run computes
+# a run that differs from the planned one only in these, with an earlier end, is run on
+# (the last two are cut to a short run's t_end)
+LONGER = {"run.t_end", "output.average_window", "output.interval"}
 
 
 def _comparable(case):
@@ -53,7 +56,8 @@ def summary_of(folder):
 
 def state(folder, case):
     """'new', 'finished', 'failed', 'busy' (another process runs it now),
-    'checkpointed' (to resume) or 'started' (no checkpoint yet: to start again); a
+    'checkpointed' (to resume), 'extend' (the same run with an earlier end: to run on
+    from its last checkpoint) or 'started' (no checkpoint yet: to start again); a
     folder holding another case raises StudyError."""
     d = Path(folder)
     if not (d / "case.toml").is_file():
@@ -62,15 +66,17 @@ def state(folder, case):
         there = load(d / "case.toml")
     except CaseError as e:
         raise StudyError(f"{d}/: its case.toml cannot be used ({e}); move the folder away") from None
-    diff = _difference(there, case)
-    if diff:
-        raise StudyError(f"{d}/ holds a run of another case ({diff}); choose another --out "
-                         "or move the folder away")
     status = summary_of(d).get("status")
+    diff = differences(there, case)
+    has_checkpoint = any((d / n).is_file() for n in (checkpoint.NAME, checkpoint.PREVIOUS))
+    if diff and {k for k, _, _ in diff} <= LONGER and there.run.t_end < case.run.t_end \
+            and has_checkpoint:
+        return "busy" if status == "running" and in_use(d) else "extend"
+    if diff:
+        raise StudyError(f"{d}/ holds a run of another case ({_difference(there, case)}); "
+                         "choose another --out or move the folder away")
     if status == "running" and in_use(d):
         return "busy"
     if status in ("finished", "failed"):  # a failed run fails again: it is reported, not redone
         return status
-    if any((d / n).is_file() for n in (checkpoint.NAME, checkpoint.PREVIOUS)):
-        return "checkpointed"
-    return "started"
+    return "checkpointed" if has_checkpoint else "started"

@@ -57,10 +57,10 @@ def make_study(plan, out, scheduler=None, threads_per_run=1, workers=None, echo=
                         for r in runs])
     output.write_json(out / RECORD, record)
     skipped = len(runs) - len(todo)
-    resumed = sum(states[r.name] == "checkpointed" for r in todo)
+    resumed = sum(states[r.name] in ("checkpointed", "extend") for r in todo)
     busy = sum(states[r.name] == "busy" for r in todo)
     echo(f"study: {_n(len(runs), 'run')} in {out}/: {skipped} finished before (skipped), "
-         f"{resumed} to resume from their checkpoints, {len(todo) - resumed - busy} to run"
+         f"{resumed} to resume (or run on) from their checkpoints, {len(todo) - resumed - busy} to run"
          + (f", {busy} being made by another process (waited for)" if busy else ""))
     t0 = time.perf_counter()
     # the costliest first (a study of unequal runs ends sooner); runs another process
