@@ -93,6 +93,7 @@ def rough_inflow(sim):
 CHECKS = {
     "laminar-d010": [no_slip_bed], "laminar-d020": [no_slip_bed],
     "laminar-d010-developed": [developed_inflow], "tutorial": [developed_inflow],
+    "laminar-d020-developed": [developed_inflow],
     "still-water": [still_tank],
     "turbulent-d010": [sps], "turbulent-d020": [sps], "turbulent-d040": [sps],
     "mirror-d010": [sps, wall_function], "mirror-d020": [sps, wall_function],
