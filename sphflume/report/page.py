@@ -181,8 +181,9 @@ def study_blocks(folder):
     st = Source(folder, "study.json")
     runs = st.data.get("runs", [])
     made = [i for i in st.data.get("invocations", []) if i.get("runs_made")]
-    how = "; ".join(f"{len(i['runs_made'])} runs on {i.get('workers')} Dask workers of "
-                    f"{i.get('scheduler')} ({i.get('threads_per_run')} thread(s) a run)"
+    how = "; ".join(f"{len(i['runs_made'])} made on {i.get('workers')} Dask worker(s) of "
+                    f"{i.get('scheduler')}, {i.get('threads_per_run')} thread(s) a run, in "
+                    f"{i.get('wall_time_s', 0):.0f} s"
                     for i in made)
     blocks = [("h2", f"Study {d.name} ({st.data.get('kind')})", f"study-{slug(d)}"),
               ("p", f"Case {st.data.get('plan', {}).get('case')}, {len(runs)} runs: "
@@ -226,8 +227,11 @@ def _convergence_blocks(d, cv):
 
 
 def blocks_for(folders):
-    """The report's blocks for run and study folders, in the order given."""
+    """The report's blocks for run and study folders, in the order given (a figure's
+    third item is its PNG)."""
     out = []
-    for f in folders:
-        out += study_blocks(f) if (Path(f) / "study.json").is_file() else run_blocks(f)
+    for f in folders:  # figures become PNG bytes folder by folder (few open at once)
+        blocks = study_blocks(f) if (Path(f) / "study.json").is_file() else run_blocks(f)
+        out += [(b[0], b[1], figures.png_bytes(b[2]), b[3]) if b[0] == "figure" else b
+                for b in blocks]
     return out

@@ -8,7 +8,6 @@ from datetime import datetime, timezone
 from pathlib import Path
 
 from ..io import output
-from . import figures
 from .page import Num, blocks_for
 
 STYLE = """body{font-family:sans-serif;max-width:70em;margin:1em auto;padding:0 1em;color:#222}
@@ -75,8 +74,7 @@ def write_report(folders, out_dir, markdown=None, command=None):
     figures/ beside it) for the run and study folders; returns the written paths."""
     from .. import __version__
     from ..io.provenance import commit
-    blocks = [(b[0], b[1], figures.png_bytes(b[2]), b[3]) if b[0] == "figure" else b
-              for b in blocks_for(folders)]
+    blocks = blocks_for(folders)
     made = datetime.now(timezone.utc).strftime("%Y-%m-%d %H:%M UTC")
     byline = (f"Made {made} by sphflume {__version__} (commit {commit() or 'unknown'})"
               + (f" with `{command}`" if command else "") + ".")
