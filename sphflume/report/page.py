@@ -106,7 +106,8 @@ def run_blocks(folder):
         ("fitted m of eq. (21)", "fitted_m", said_m),
         ("relative L2 error against the log law", "profile_l2_error_log_law", None),
         ("near-bed u (m/s)", "near_bed_u_m_per_s", None),
-        ("near-bed u of the law (m/s)", "near_bed_u_ref_m_per_s", None),
+        ("near-bed u of " + ("eq. (21), m = 6" if case.turbulent else "eq. (20)") + " (m/s)",
+         "near_bed_u_ref_m_per_s", None),
         ("inflow pressure: relative L2 against hydrostatic", "inflow_pressure.l2_error",
          paper.INFLOW_PRESSURE),
         ("inflow pressure: noise (std / bed pressure)", "inflow_pressure.noise", None),
@@ -166,7 +167,8 @@ def _run_figures(d, case, s):
                     key=lambda t: t[0]) if (d / "sections").is_dir() else []
     if tables:
         out.append(("figure", f"{slug(d)}-sections", figures.sections(tables, f"{name}: sections"),
-                    "Fig. A3: time-averaged u at the sections over the bed"))
+                    "Fig. A3: time-averaged u at the sections over the changed bed"
+                    if case.flume.bed else "time-averaged u at the measured sections"))
     if (d / "inflow_pressure.csv").is_file():
         out.append(("figure", f"{slug(d)}-inflow-pressure", figures.inflow_pressure(
             pd.read_csv(d / "inflow_pressure.csv"), f"{name}: inflow pressure"),
