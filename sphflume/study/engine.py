@@ -51,8 +51,12 @@ def client(scheduler=None, workers=1):
         with Client(scheduler, timeout="20s") as c:
             yield c
         return
-    with warnings.catch_warnings():  # "port 8787 in use": the address taken instead is printed
-        warnings.filterwarnings("ignore", message="Port .* is already in use")
+    import dask
+    # a worker is given a run only when it is free: at Dask's default saturation (1.1) a
+    # one-thread worker holds two long runs while another worker idles
+    with warnings.catch_warnings(), \
+            dask.config.set({"distributed.scheduler.worker-saturation": 1.0}):
+        warnings.filterwarnings("ignore", message="Port .* is already in use")  # printed
         cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
                                silence_logs=logging.CRITICAL)
     with cluster, Client(cluster) as c:
