@@ -9,6 +9,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from ..case import Case, CaseError, load, parse_value
+from ..case.validate import override_strings
 
 
 class StudyError(ValueError):
@@ -38,17 +39,11 @@ def run_name(fields):
 
 def _resolve(case_path, base_set, fields):
     """The case file with the study's --set overrides and then its own fields."""
-    own = [f"{k}={_toml(v)}" for k, v in fields.items()]
     try:
-        return load(case_path, list(base_set) + own)
+        return load(case_path, list(base_set) + override_strings(fields))
     except CaseError as e:
         where = ", ".join(f"{k} = {v!r}" for k, v in fields.items())
         raise StudyError(f"run {where}: {e}") from None
-
-
-def _toml(v):
-    import tomli_w
-    return tomli_w.dumps({"v": v}).split("=", 1)[1].strip()
 
 
 def _planned(case_path, base_set, field_sets):
