@@ -7,13 +7,11 @@ import io
 
 import numpy as np
 
-from ..io.figures import _pyplot
-from ..io.output import atomic_write
+from ..io.figures import _pyplot, _save
 
 
 def save(fig, path):
-    atomic_write(path, lambda p: fig.savefig(p, dpi=110, format="png"), ".png")
-    _pyplot().close(fig)
+    _save(fig, path, dpi=110)
 
 
 def png_bytes(fig):
