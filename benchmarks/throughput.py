@@ -31,7 +31,7 @@ os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 import numba  # noqa: E402
 from threadpoolctl import threadpool_limits  # noqa: E402
 
-from sphflume import amg_cg  # noqa: E402
+from sphflume.pressure import amg_cg  # noqa: E402
 from sphflume import case as C  # noqa: E402
 from sphflume import neighbourhood as neighbourhood_module  # noqa: E402
 from sphflume import projection as projection_module  # noqa: E402

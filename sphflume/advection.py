@@ -13,7 +13,7 @@ from .particles import OUTFLOW
 class Advection:
     def __init__(self, case):
         num = case.numerics
-        self.m, self.h, self.dx = case.fluid.rho0 * num.dx ** 2, case.h, num.dx
+        self.m, self.h, self.dx = case.m, case.h, num.dx
         self.w_dx = w(num.dx, case.h)
         self.xsph, self.shifting = num.xsph, num.shifting
         # eq. (10) averages u_t and u_t+1; with the surface's restoring force taken at r_t

@@ -54,5 +54,4 @@ class HydrostaticSplit(Unsplit):
         acc[fluid, 1] -= self.gy * support[fluid]
 
 
-def make_split(case, geometry):
-    return (HydrostaticSplit if case.pressure.hydrostatic else Unsplit)(case, geometry)
+SPLITS = {False: Unsplit, True: HydrostaticSplit}  # pressure.hydrostatic

@@ -13,7 +13,7 @@ class SymmetricGradient:
     uses the same particle densities."""
 
     def __init__(self, case):
-        self.m, self.rho0 = case.fluid.rho0 * case.numerics.dx ** 2, case.fluid.rho0
+        self.m, self.rho0 = case.m, case.fluid.rho0
 
     def ppe_density(self, rho):
         return rho
@@ -38,40 +38,44 @@ class CorrectedGradient(SymmetricGradient):
 GRADIENTS = {"symmetric": SymmetricGradient, "corrected": CorrectedGradient}
 
 
-class Momentum:
-    """Predictor and corrector of one step."""
+WALL_VELOCITIES = {"zero": 0, "extrapolated": 1}  # bed.wall_velocity, as the operator's mode
 
-    def __init__(self, case):
-        self.m = case.fluid.rho0 * case.numerics.dx ** 2
-        self.h, self.nu, self.rho0 = case.h, case.fluid.nu, case.fluid.rho0
+
+class Momentum:
+    """Predictor and corrector of one step, with the collaborators they read: the
+    turbulence model, the bed, the hydrostatic split and the pressure gradient."""
+
+    def __init__(self, case, turbulence, bed, split):
+        self.m, self.h, self.nu, self.rho0 = case.m, case.h, case.fluid.nu, case.fluid.rho0
         self.gx, self.gy = case.gvec
         # the velocity the wall particles present to eq. (19): their own (the paper's
         # zero) or the Adami et al. (2012) extrapolation 2 u_w - <u> (no-slip on the bed line)
-        self.wall_mode = 1 if case.bed.wall_velocity == "extrapolated" else 0
+        self.wall_mode = WALL_VELOCITIES[case.bed.wall_velocity]
         self.gradient = GRADIENTS[case.pressure.gradient](case)
+        self.turbulence, self.bed, self.split = turbulence, bed, split
 
-    def predictor(self, parts, f, dt, turbulence, bed, split):
+    def predictor(self, parts, f, dt):
         """Eqs. (5)-(7): u* = u + (g + nu0 lap u + div(tau)/rho) dt, the viscous term
         eq. (19), the SPS stress divergence eq. (17), the hydrostatic support of a split
         pressure and the bed's modelled shear stress; ghosts' u* reflected."""
-        nb, kind = f.nb, f.kind
+        nb, kind, bed = f.nb, f.kind, self.bed
         vb = op.shepard_fluid_velocity(nb.indptr, nb.j, nb.wij, kind, parts.vel, parts.vel,
                                        self.wall_mode, parts.n_boundary)
-        T = turbulence.stress(parts, f, vb, bed)
+        # a laminar model's stress is None: the operator is then compiled without the
+        # stress divergence (eq. 17), not run over zeros
+        T = self.turbulence.stress(parts, f, vb, bed)
         acc = op.predictor_acceleration(*f.args, nb.r, nb.fij, self.m, f.rho, vb, kind,
                                         self.nu, self.h, self.gx, self.gy, T)
-        split.support(acc, f, self.m, self.rho0, self.h)
-        shear = bed.shear_acceleration(parts, nb, f.vol, self.nu)
-        if shear is not None:
-            acc += shear
+        self.split.support(acc, f, self.m, self.rho0, self.h)
+        acc += bed.shear_acceleration(parts, nb, f.vol, self.nu)
         ustar = parts.vel + dt * acc
         bed.reflect_velocity(ustar)
         return ustar
 
-    def corrector(self, parts, f, ustar, p, dt, bed):
+    def corrector(self, parts, f, ustar, p, dt):
         """Eqs. (8)-(9): u_t+1 = u* - grad(P)/rho dt on the fluid (the solved part of a
         split pressure: P_h is already in the predictor); ghosts reflected."""
         gp = self.gradient.acceleration(f, p)
         unew = np.where(f.fluid[:, None], ustar - dt * gp, parts.vel)
-        bed.reflect_velocity(unew)
+        self.bed.reflect_velocity(unew)
         return unew

@@ -19,7 +19,6 @@ from .io.run_lock import FolderLock
 from .io.run_log import Progress, RunLog
 from .post.profiles import profile_errors
 from .post.sampler import ProfileSampler, reference_profile
-from .post.sections import uniform_bed
 from .post.series import Series
 from .post.summary import summarise
 from .simulation import Simulation
@@ -109,11 +108,10 @@ class Runner:
     def __init__(self, case, out):
         self.case, self.out = case, out
         self.sim = Simulation(case)
-        self.sampler = ProfileSampler(case, self.sim.geometry)
-        self.uniform = (case.flume.type == "channel"
-                        and uniform_bed(case, self.sim.geometry, case.output.section))
-        self.series = (Series(case, self.sim.geometry, self.sampler)
-                       if case.flume.type == "channel" else None)
+        sim = self.sim
+        self.sampler = ProfileSampler(case, sim.geometry, sim.flume)
+        self.uniform = sim.flume.uniform_at(sim.geometry, case.output.section)
+        self.series = Series(case, sim.geometry, self.sampler)
         self.st = dict(pvd=[], history=[], probes=[], levels=[], next_out=0.0, n_out=0, particle_steps=0,
                        wall_before=0.0, next_ckpt=0.0, resumed=0)
         self.t0 = time.perf_counter()
@@ -150,8 +148,7 @@ class Runner:
             row["l2_error"] = float(profile_errors(res[:, 0], ref)[0])
         history.append(row)
         output.write_rows(self.out / "history.csv", history)
-        if self.series is not None:
-            self.record_series()
+        self.record_series()
 
     def record_series(self):
         """probes.csv and water_level.csv: this instant's rows added."""

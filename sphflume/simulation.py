@@ -4,17 +4,16 @@ import math
 
 import numpy as np
 
-from . import boundaries, turbulence
 from .advection import Advection
 from .free_surface import FreeSurface
 from .geometry import build
-from .hydrostatic import make_split
+from .hydrostatic import SPLITS
 from .momentum import Momentum
-from .neighbourhood import neighbourhood
 from .particles import FLUID, MIRROR, OUTFLOW, PARKED
-from .ppe_solver import PressureSolver
-from .projection import Projection
+from .pressure import Projection, make_solver
 from .reductions import max_speed_change, non_finite
+from .step_fields import step_fields
+from .turbulence import MODELS
 
 
 class SimulationError(RuntimeError):
@@ -26,21 +25,18 @@ class Simulation:
 
     def __init__(self, case):
         self.case = case
-        self.parts, self.geometry = build(case)
-        self.dx, self.h, self.rho0 = case.numerics.dx, case.h, case.fluid.rho0
-        self.m = self.rho0 * self.dx ** 2
+        (self.parts, self.geometry, self.flume, self.bed, self.inflow,
+         self.outflow) = build(case)
+        self.dx, self.h, self.rho0, self.m = case.numerics.dx, case.h, case.fluid.rho0, case.m
         self.t, self.step_no, self.dt = 0.0, 0, None
         self.acc_max = math.hypot(*case.gvec)
-        self.bed = boundaries.make_bed(case, self.geometry)
-        self.inflow = boundaries.make_inflow(case, self.geometry)
-        self.outflow = boundaries.make_outflow(case, self.geometry)
-        self.turbulence = turbulence.make_model(case, self.geometry)
-        self.split = make_split(case, self.geometry)
+        self.turbulence = MODELS[case.turbulence.model](case, self.geometry)
+        self.split = SPLITS[case.pressure.hydrostatic](case, self.geometry)
         self.free_surface = FreeSurface(case)
-        self.momentum = Momentum(case)
-        pc = case.pressure
-        self.ppe = PressureSolver(pc.solver, pc.tol, pc.maxiter, pc.rebuild_every, pc.amg)
-        self.projection = Projection(case, self.ppe, self.momentum.gradient, self.free_surface)
+        self.momentum = Momentum(case, self.turbulence, self.bed, self.split)
+        self.ppe = make_solver(case.pressure)
+        self.projection = Projection(case, self.ppe, self.momentum.gradient, self.free_surface,
+                                     self.bed, self.inflow, self.split)
         self.advection = Advection(case)
         self.n_fluid0 = self.fluid_count()
         self.lost = 0
@@ -52,13 +48,13 @@ class Simulation:
         dt = self.dt = self.time_step()
         # 1. neighbours at r_t, density eq. (14), free surface
         bed.update_ghosts(P)
-        f = neighbourhood(P, bed, self.free_surface, self.h, self.m, self.rho0)
+        f = step_fields(P, bed, self.free_surface, self.h, self.m, self.rho0)
         # 2. predictor eqs. (5)-(7)
-        ustar = self.momentum.predictor(P, f, dt, self.turbulence, bed, self.split)
+        ustar = self.momentum.predictor(P, f, dt)
         # 3. PPE eq. (12)
-        p = self.projection(P, f, ustar, dt, self.step_no, bed, self.inflow, self.split)
+        p = self.projection(P, f, ustar, dt, self.step_no)
         # 4. corrector eqs. (8)-(9)
-        unew = self.momentum.corrector(P, f, ustar, p, dt, bed)
+        unew = self.momentum.corrector(P, f, ustar, p, dt)
         # 5. positions eq. (10), XSPH, shifting
         newpos = self.advection(P, f, unew, dt)
         self.inflow.damp(P, unew, dt)

@@ -100,19 +100,6 @@ class MixingLength(EddyViscosity):
 MODELS = {"none": Laminar, "sps": SPS, "mixing-length": MixingLength}  # turbulence.model
 
 
-def make_model(case, geometry):
-    return MODELS[case.turbulence.model](case, geometry)
-
-
-def sps_stress(G, cs_dx2, ci_dx2):
-    """tau/rho = 2 nu_T S - (2/3) k I (eq. 3) with nu_T = (Cs dx)^2 |S| (eq. 4),
-    |S| = (2 S_ij S_ij)^(1/2), and the Yoshizawa closure k = C_I dx^2 |S|^2 (the
-    paper leaves k open). G rows are (du/dx, du/dy, dv/dx, dv/dy). Returns tau/rho as
-    (xx, xy, yy) rows and nu_T."""
-    n = G.shape[0]
-    return eddy_stress(G, np.full(n, cs_dx2), np.full(n, ci_dx2))
-
-
 def mixing_length(y, depth, u_star, nu, kappa=KAPPA, a_plus=VAN_DRIEST_A, ks=0.0):
     """Prandtl's mixing length of a uniform open-channel flow, l = kappa y (1 - y/d)^(1/2)
     (Nezu & Nakagawa 1993) times van Driest's damping 1 - exp(-(y+ + dy+)/A+), y+ =
@@ -126,13 +113,6 @@ def mixing_length(y, depth, u_star, nu, kappa=KAPPA, a_plus=VAN_DRIEST_A, ks=0.0
     shift = 0.9 * (np.sqrt(ks_plus) - ks_plus * np.exp(-ks_plus / 6.0))
     damp = 1.0 - np.exp(-(np.maximum(y, 0.0) * u_star / nu + shift) / a_plus)
     return kappa * eta * depth * np.sqrt(1.0 - eta) * damp
-
-
-def mixing_length_stress(G, lm, c_mu=C_MU):
-    """tau/rho of eq. (3) with nu_T = l^2 |S| and the equilibrium k = nu_T |S| / C_mu^(1/2)
-    (production = dissipation, C_mu = 0.09), l from mixing_length. Returns (T, nu_T)."""
-    l2 = np.asarray(lm, float) ** 2
-    return eddy_stress(G, l2, l2 / np.sqrt(c_mu))
 
 
 @njit(cache=True, parallel=True)

@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 
 from sphflume import operators as op
-from sphflume.neighbours import find_neighbours
+from sphflume.neighbour_search import find_neighbours
 
 ROOT = Path(__file__).resolve().parents[1]
 

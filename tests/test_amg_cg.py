@@ -7,8 +7,8 @@ import pyamg
 import pytest
 from pyamg.amg_core.relaxation import gauss_seidel
 
-from sphflume import amg_cg
-from sphflume.ppe_solver import PressureSolver
+from sphflume.pressure import amg_cg
+from sphflume.pressure.solver import AMGConjugateGradient
 
 
 def _poisson(nx, ny):
@@ -35,7 +35,7 @@ def test_blocks_keep_the_iterations_and_the_solution():
     assert amg_cg.n_blocks(A.shape[0]) == 16
     its = {}
     for blocks in (1, 16):
-        s = PressureSolver(tol=1e-8)
+        s = AMGConjugateGradient(tol=1e-8)
         s._build(A)
         s._hierarchy.blocks[0] = blocks
         x = np.zeros_like(b)
@@ -49,7 +49,7 @@ def test_same_bits_on_one_and_two_threads():
     out = []
     for threads in (1, min(2, numba.config.NUMBA_NUM_THREADS)):
         numba.set_num_threads(threads)
-        s = PressureSolver(tol=1e-10)
+        s = AMGConjugateGradient(tol=1e-10)
         out.append(s.solve(A, b))
     numba.set_num_threads(numba.config.NUMBA_NUM_THREADS)
     assert np.array_equal(out[0], out[1])

@@ -22,12 +22,12 @@ def test_every_case_choice_has_a_class_and_every_class_a_choice():
 
 def test_each_role_is_built_by_name(channel_case):
     from sphflume.geometry import build
-    for bed, inflow in (("dummy", "piston"), ("mirror", "buffer")):
-        c = channel_case(bed={"treatment": bed}, inflow={"treatment": inflow})
-        geo = build(c)[1]
-        assert type(boundaries.make_bed(c, geo)) is boundaries.BEDS[bed]
-        assert type(boundaries.make_inflow(c, geo)) is boundaries.INFLOWS[inflow]
-        assert isinstance(boundaries.make_outflow(c, geo), boundaries.OpenOutflow)
+    for bed, inflow, velocity in (("dummy", "piston", "frozen"), ("mirror", "buffer", "radiating")):
+        c = channel_case(bed={"treatment": bed}, inflow={"treatment": inflow},
+                         outflow={"velocity": velocity})
+        _, _, _, b, i, o = build(c)
+        assert type(b) is boundaries.BEDS[bed] and type(i) is boundaries.INFLOWS[inflow]
+        assert type(o) is boundaries.OUTFLOWS[velocity]
 
 
 def test_a_tank_is_closed_at_both_ends():
@@ -35,10 +35,11 @@ def test_a_tank_is_closed_at_both_ends():
     from sphflume.geometry import build
     c = C.from_dict({"flume": {"type": "tank", "length": 0.4, "height": 0.3},
                      "flow": {"depth": 0.2}, "numerics": {"dx": 0.01}})
-    parts, geo = build(c)
-    inflow, outflow = boundaries.make_inflow(c, geo), boundaries.make_outflow(c, geo)
-    assert type(inflow) is Inflow and type(outflow) is Outflow
-    assert inflow.discharge(1.0) == 0.0 and outflow.update(parts, 0.0) == 0
+    parts, _, _, _, inflow, outflow = build(c)
+    assert type(inflow) is boundaries.EndWall and type(outflow) is boundaries.EndWall
+    n = parts.n
+    outflow.update(parts, 0.0, 1e-3)
+    assert inflow.discharge(1.0) == 0.0 and outflow.deleted == 0 and parts.n == n
     parts.pos[-1, 0], parts.pos[-2, 0] = -0.01, 0.41  # through the end walls
     assert inflow.behind(parts)[-1] and outflow.behind(parts)[-2]
     fluid = parts.kind[:-2] == 0

@@ -17,7 +17,7 @@ def _case(channel_case, **over):
 
 def test_buffer_is_three_columns_as_deep_as_the_water(channel_case):
     c = _case(channel_case)
-    P, info = build(c)
+    P, info = build(c)[:2]
     inlet = P.pos[P.kind == INLET]
     assert inlet.shape[0] == 3 * info.n_rows
     assert np.allclose(sorted(set(np.round(inlet[:, 0] / 0.0125, 6))), [-2.5, -1.5, -0.5])

@@ -8,9 +8,9 @@ import pytest
 
 from sphflume import operators as op
 from sphflume.boundaries.mirror import MirrorBed, reflect_across_polyline
-from sphflume.neighbours import find_neighbours
+from sphflume.neighbour_search import find_neighbours
 from sphflume.particles import FLUID, MIRROR, Particles
-from sphflume.ppe import MIRRORED, UNKNOWN, assemble
+from sphflume.pressure.assembly import MIRRORED, UNKNOWN, assemble
 
 DX = 0.01
 H = 1.2 * DX
@@ -212,11 +212,13 @@ def test_a_particle_carried_through_the_mirror_bed_comes_back_as_its_image(theta
     pos[i] -= 0.8 * DX * n  # from 0.5 dx above the line to 0.3 dx below
     P = _particles(pos, vel)
     bed = MirrorBed(_Case("mirror"), SimpleNamespace(poly=poly))
-    assert bed.keep_out(P) == 1 and bed.reflections == 1
+    bed.keep_out(P)
+    assert bed.reflections == 1
     np.testing.assert_allclose(P.pos[i] @ n, 0.3 * DX, atol=1e-14)
     np.testing.assert_allclose(P.pos[i] @ tang, pos[i] @ tang, atol=1e-14)
     np.testing.assert_allclose(P.vel[i] @ n, 0.1, atol=1e-14)
     np.testing.assert_allclose(P.vel[i] @ tang, 0.4, atol=1e-14)
     others = np.arange(pos.shape[0]) != i
     assert np.array_equal(P.pos[others], pos[others]) and np.array_equal(P.vel[others], vel[others])
-    assert bed.keep_out(P) == 0
+    bed.keep_out(P)
+    assert bed.reflections == 1  # nothing more put back

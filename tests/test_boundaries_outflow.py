@@ -14,7 +14,7 @@ from sphflume.simulation import Simulation
 def _raise_outlet(sim, dz):
     """Lift the fluid just upstream of x_out by dz (a long wave's crest arriving)."""
     P, out = sim.parts, sim.outflow
-    near = (P.kind == FLUID) & (P.pos[:, 0] > out.x_out - out.window)
+    near = (P.kind == FLUID) & (P.pos[:, 0] > out.x_out - max(0.1, 4 * sim.h))
     P.pos[near, 1] += dz
 
 
@@ -33,11 +33,10 @@ def test_radiating_outflow_passes_the_wave_flux(dz, channel_case):
     c = channel_case(outflow={"velocity": "radiating"})
     sim = Simulation(c)
     _raise_outlet(sim, dz)
-    yb = 0.0
-    eta = sim.outflow.outlet_depth(sim.parts, yb)
+    eta = sim.outflow.outlet_depth(sim.parts)
     assert abs(eta - (c.flow.depth + dz)) < 1e-9
     q_in = sim.inflow.discharge(0.0)
-    sim.outflow.update(sim.parts, q_in)
+    sim.outflow.update(sim.parts, q_in, 1e-3)
     P = sim.parts
     # the outflow columns carry q_in + sqrt(g d) (eta - d), row by row
     out = P.kind == OUTFLOW
@@ -50,7 +49,7 @@ def test_extrapolated_outflow_keeps_the_inflow_discharge(channel_case):
     sim = Simulation(c)
     _raise_outlet(sim, 0.004)
     q_in = sim.inflow.discharge(0.0)
-    sim.outflow.update(sim.parts, q_in)
+    sim.outflow.update(sim.parts, q_in, 1e-3)
     assert abs(_prescribed_discharge(sim, c) - q_in) < 1e-3 * q_in
 
 
@@ -66,7 +65,7 @@ def test_outflow_rows_never_run_backwards(mode, channel_case):
     low = up & (P.pos[:, 1] < 2 * dx)  # the two bed rows
     P.vel[low, 0] = -0.05
     q_in = sim.inflow.discharge(0.0)
-    out.update(P, q_in)
+    out.update(P, q_in, 1e-3)
     o = P.kind == OUTFLOW
     rows = np.floor(P.pos[o, 1] / dx).astype(int)
     assert (P.vel[o, 0][rows < 2] == 0.0).all()

@@ -71,7 +71,7 @@ def test_probe_series_is_the_snapshot_it_was_sampled_from(flume):
     t = float(snap["t"])
     rows = probes[np.isclose(probes["t_s"], t, rtol=0, atol=1e-9)].sort_values("probe")
     assert len(rows) == 2
-    sampler = ProfileSampler(c, build(c)[1])
+    sampler = ProfileSampler(c, *build(c)[1:3])
     vals = sampler.interpolate(snap["kind"], snap["pos"], snap["rho"],
                                np.column_stack([snap["vel"], snap["p"]]),
                                rows[["x_m", "y_m"]].to_numpy())

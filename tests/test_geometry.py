@@ -11,7 +11,7 @@ def _case(channel_case, **over):
 
 def test_flat_channel_layers_and_piston(channel_case):
     c = _case(channel_case)
-    P, info = build(c)
+    P, info = build(c)[:2]
     dx = 0.01
     walls, dummies = P.pos[P.kind == WALL], P.pos[P.kind == DUMMY]
     assert np.allclose(walls[:, 1], -dx / 2)
@@ -30,7 +30,7 @@ def test_flat_channel_layers_and_piston(channel_case):
 def test_polyline_bed_puts_boundary_below_and_fluid_above(channel_case):
     bed = [[0.0, 0.0], [0.3, 0.0], [0.45, -0.05], [0.6, -0.05], [0.75, 0.0], [1.0, 0.0]]
     c = _case(channel_case, flume={"bed": bed})
-    P, info = build(c)
+    P, info = build(c)[:2]
     poly = info.poly
     b = np.arange(P.n) < P.n_boundary
     bedb = b & ((P.kind == WALL) | (P.kind == DUMMY))
@@ -45,8 +45,8 @@ def test_polyline_bed_puts_boundary_below_and_fluid_above(channel_case):
 def test_tank_has_walls_on_three_sides():
     c = C.from_dict({"flume": {"type": "tank", "length": 0.4, "height": 0.3},
                      "flow": {"depth": 0.2}, "numerics": {"dx": 0.01}})
-    P, info = build(c)
+    P, info = build(c)[:2]
     w = P.pos[P.kind == WALL]
     assert np.isclose(w[:, 0].min(), -0.005) and np.isclose(w[:, 0].max(), 0.405)
     assert (P.kind == FLUID).sum() == 40 * 20
-    assert info.piston is None
+    assert info.x_out is None and not (P.kind == INFLOW_WALL).any()

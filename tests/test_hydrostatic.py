@@ -4,8 +4,8 @@ import numpy as np
 import pytest
 
 from sphflume import case as C
-from sphflume.hydrostatic import HydrostaticSplit, Unsplit, make_split
-from sphflume.neighbourhood import neighbourhood
+from sphflume.hydrostatic import SPLITS, HydrostaticSplit, Unsplit
+from sphflume.step_fields import step_fields
 from sphflume.simulation import Simulation
 
 
@@ -21,7 +21,7 @@ def test_hydrostatic_pressure_is_linear_below_the_initial_surface():
     assert isinstance(split, HydrostaticSplit) and split.gy_solved() == 0.0
     y = sim.parts.pos[:, 1]
     np.testing.assert_allclose(split.pressure(sim.parts), 1000 * 9.81 * (0.2 - y), rtol=1e-12)
-    assert isinstance(make_split(_tank(hydrostatic=False), sim.geometry), Unsplit)
+    assert isinstance(SPLITS[False](_tank(hydrostatic=False), sim.geometry), Unsplit)
 
 
 def test_support_carries_the_fluid_and_fades_for_a_thrown_particle():
@@ -31,7 +31,7 @@ def test_support_carries_the_fluid_and_fades_for_a_thrown_particle():
     P = sim.parts
     i = np.flatnonzero(P.kind == 0)[-1]
     P.pos[i] = [0.15, 0.28]  # 8 cm above the surface, alone
-    f = neighbourhood(P, sim.bed, sim.free_surface, sim.h, sim.m, sim.rho0)
+    f = step_fields(P, sim.bed, sim.free_surface, sim.h, sim.m, sim.rho0)
     acc = np.zeros((P.n, 2))
     sim.split.support(acc, f, sim.m, sim.rho0, sim.h)
     inner = (P.kind == 0) & (P.pos[:, 1] < 0.15) & (P.pos[:, 1] > 0.05) \

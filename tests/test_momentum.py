@@ -36,11 +36,11 @@ def test_corrected_gradient_is_exact_and_blind_to_the_background_pressure(jitter
 def test_corrector_removes_the_gradient_from_the_fluid_only(jittered):
     f, x = _fields(jittered), jittered.pos[:, 0]
     f.fluid = x < 0.15
-    m = Momentum(_case("corrected"))
+    bed = SimpleNamespace(reflect_velocity=lambda v: None)
+    m = Momentum(_case("corrected"), turbulence=None, bed=bed, split=None)
     parts = SimpleNamespace(vel=np.full((x.size, 2), 0.3))
     ustar = np.full((x.size, 2), 0.5)
-    bed = SimpleNamespace(reflect_velocity=lambda v: None)
-    unew = m.corrector(parts, f, ustar, 1000.0 * 2.0 * x, 0.01, bed)
+    unew = m.corrector(parts, f, ustar, 1000.0 * 2.0 * x, 0.01)
     i = jittered.inner & f.fluid
     np.testing.assert_allclose(unew[i, 0], 0.5 - 0.01 * 2.0, atol=1e-9)
     assert np.all(unew[~f.fluid] == 0.3)

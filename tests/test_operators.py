@@ -2,9 +2,9 @@ import numpy as np
 import pytest
 
 from sphflume import operators as op
-from sphflume.neighbours import density_at, find_neighbours
+from sphflume.neighbour_search import density_at, find_neighbours
 from sphflume.particles import FLUID, WALL
-from sphflume.ppe import DIRICHLET, UNKNOWN, assemble
+from sphflume.pressure.assembly import DIRICHLET, UNKNOWN, assemble
 
 
 

@@ -18,7 +18,8 @@ def test_particle_arrays_grow_by_a_margin_of_parked_slots():
         assert (P.kind[idx] == FLUID).all() and (P.pid[idx] >= n).all()
         sizes.add(P.n)
     assert sizes == {n + Particles.GROW_MIN}
-    assert P.count(FLUID) == n + 240 and P.count(PARKED) == Particles.GROW_MIN - 240
+    assert np.count_nonzero(P.kind == FLUID) == n + 240
+    assert np.count_nonzero(P.kind == PARKED) == Particles.GROW_MIN - 240
     assert (P.pos[P.kind == PARKED, 1] == -100.0).all()
     assert len(set(P.pid[P.kind == FLUID])) == n + 240
 

@@ -8,8 +8,8 @@ import scipy.sparse as sp
 
 from sphflume import case as C
 from sphflume.particles import FLUID
-from sphflume.ppe import DIRICHLET, UNKNOWN, assemble
-from sphflume.ppe_solver import PPEError, PressureSolver
+from sphflume.pressure.assembly import DIRICHLET, UNKNOWN, assemble
+from sphflume.pressure.solver import AMGConjugateGradient, DirectLU, PPEError
 from sphflume.simulation import Simulation
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -25,7 +25,7 @@ def _solve(make_cloud, n):
     role = np.where(inside, UNKNOWN, DIRICHLET).astype(np.int8)
     src = -2 * np.pi ** 2 * exact / c.rho0  # lap(P)/rho = src
     A, b = assemble(c.nb, c.m, np.full(len(x), c.rho0), c.h, role, exact, src)
-    p = PressureSolver("amg-cg", tol=1e-10).solve(A, b)
+    p = AMGConjugateGradient(tol=1e-10).solve(A, b)
     return np.sqrt(np.mean((p - exact)[inside] ** 2)) / np.sqrt(np.mean(exact[inside] ** 2))
 
 
@@ -48,8 +48,8 @@ def test_direct_and_amg_agree(amg, make_cloud):
     rhs = np.random.default_rng(0).normal(size=n)
     A, b = assemble(c.nb, c.m, np.full(n, c.rho0), c.h, role, np.zeros(n), rhs)
     assert abs(A - A.T).max() < 1e-12 * abs(A).max()  # symmetric by construction
-    p1 = PressureSolver("amg-cg", tol=1e-10, amg=amg).solve(A, b)
-    p2 = PressureSolver("direct").solve(A, b)
+    p1 = AMGConjugateGradient(tol=1e-10, amg=amg).solve(A, b)
+    p2 = DirectLU().solve(A, b)
     assert np.abs(p1 - p2).max() < 1e-7 * np.abs(p2).max()
 
 
@@ -59,7 +59,7 @@ def test_non_convergence_raises_a_named_error(make_cloud):
     role = np.where(c.inner, UNKNOWN, DIRICHLET).astype(np.int8)
     A, b = assemble(c.nb, c.m, np.full(n, c.rho0), c.h, role, np.zeros(n), np.ones(n))
     with pytest.raises(PPEError, match="step 17"):
-        PressureSolver("amg-cg", tol=1e-12, maxiter=1).solve(A, b, step=17)
+        AMGConjugateGradient(tol=1e-12, maxiter=1).solve(A, b, step=17)
 
 
 def test_kept_hierarchy_solves_the_next_system(make_cloud):
@@ -76,16 +76,16 @@ def test_kept_hierarchy_solves_the_next_system(make_cloud):
     rho2 = c.rho0 * (1.0 + 0.05 * rng.uniform(-1, 1, n))
     A1, b1 = assemble(c.nb, c.m, np.full(n, c.rho0), c.h, role1, np.zeros(n), rng.normal(size=n))
     A2, b2 = assemble(c.nb, c.m, rho2, c.h, role2, np.zeros(n), rng.normal(size=n))
-    s = PressureSolver("amg-cg", tol=1e-10, rebuild_every=20)
+    s = AMGConjugateGradient(tol=1e-10, rebuild_every=20)
     s.solve(A1, b1)
     p = s.solve(A2, b2)
     H = s._hierarchy
     assert s.rebuilds == 1 and len(H.A_dat) >= 2 and np.array_equal(H.A_dat[0], A2.data)
     A1c = sp.csr_matrix((H.A_dat[1], H.A_ix[1], H.A_ip[1]))
     assert abs(A1c - s._R[0] @ (A1 @ s._P[0])).max() < 1e-12 * abs(A1c).max()
-    p_direct = PressureSolver("direct").solve(A2, b2)
+    p_direct = DirectLU().solve(A2, b2)
     assert np.abs(p - p_direct).max() < 1e-7 * np.abs(p_direct).max()
-    fresh = PressureSolver("amg-cg", tol=1e-10)
+    fresh = AMGConjugateGradient(tol=1e-10)
     fresh.solve(A2, b2)
     assert s.last_iterations <= fresh.last_iterations + 2
 
@@ -97,7 +97,7 @@ def test_lean_v_cycle_is_pyamgs_preconditioner(amg):
     pyamg = pytest.importorskip("pyamg")
     A = pyamg.gallery.poisson((60, 60)).tocsr()
     b = np.random.default_rng(0).normal(size=A.shape[0])
-    s = PressureSolver(amg=amg)
+    s = AMGConjugateGradient(amg=amg)
     s._build(A)
     ref = s._ml.aspreconditioner(cycle="V") @ b
     assert len(s._hierarchy.A_dat) >= 2 and s._hierarchy.blocks[0] == 1

@@ -5,10 +5,10 @@ from types import SimpleNamespace
 import numpy as np
 
 from sphflume import case as C
-from sphflume.neighbourhood import neighbourhood
+from sphflume.step_fields import step_fields
 from sphflume.particles import DUMMY, FLUID
-from sphflume.ppe import DIRICHLET, EXCLUDED, UNKNOWN
-from sphflume.projection import DivergenceSource, MixedSource
+from sphflume.pressure.assembly import DIRICHLET, EXCLUDED, UNKNOWN
+from sphflume.pressure.source import DivergenceSource, MixedSource
 from sphflume.simulation import Simulation
 
 
@@ -38,13 +38,13 @@ def test_roles_of_a_still_tank():
     of rho0 there)."""
     sim = Simulation(_tank())
     P = sim.parts
-    f = neighbourhood(P, sim.bed, sim.free_surface, sim.h, sim.m, sim.rho0)
-    role, pval, off = sim.projection.roles(P, f, sim.bed, sim.split)
+    f = step_fields(P, sim.bed, sim.free_surface, sim.h, sim.m, sim.rho0)
+    role, pval, off = sim.projection.roles(P, f)
     fluid, y = P.kind == FLUID, P.pos[:, 1]
     assert (role[fluid & (y < 0.17)] == UNKNOWN).all()
     assert (role[fluid & (y > 0.19)] == DIRICHLET).all()
     assert (role[P.kind == DUMMY] == EXCLUDED).all() and (role[f.dry] == EXCLUDED).all()
-    assert off is None
+    assert not off.any()  # a particle bed has no ghosts to offset
     assert isinstance(sim.projection.source, MixedSource)
     dt = 2e-3
     src = sim.projection.source(P, f, np.zeros((P.n, 2)), dt)

@@ -31,7 +31,7 @@ def test_point_average_counts_only_wet_samples():
 
 def _still(case, u=None):
     """The case's particles, the fluid moving at u(x, y) (default: at rest)."""
-    parts, geo = build(case)
+    parts, geo = build(case)[:2]
     if u is not None:
         f = parts.kind == FLUID
         parts.vel[f, 0] = u(parts.pos[f, 0], parts.pos[f, 1])
@@ -58,7 +58,7 @@ def test_sections_reach_the_local_surface_and_name_their_reference(channel_case)
     assert np.all(floor["x"] == 0.7) and np.all(floor["bed"] == -0.05)
     np.testing.assert_allclose(floor["u"], floor["elevation"], atol=1e-9)  # u = y, MLS exact
     assert s_up["reference"] == "eq. (20)" and up["y"].size == 10 and "u_ref" in up
-    assert not sections.uniform_bed(c, geo, 0.39) and sections.uniform_bed(c, geo, 0.3)
+    assert not geo.level_up_to(0.39 + 2 * c.h) and geo.level_up_to(0.3 + 2 * c.h)
 
 
 def test_sections_against_measured_profiles(channel_case, tmp_path):

@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from sphflume import case as C
-from sphflume.neighbourhood import neighbourhood
+from sphflume.step_fields import step_fields
 from sphflume.particles import FLUID
 from sphflume.simulation import Simulation
 
@@ -75,7 +75,7 @@ def wall_function(sim):
     0.2, 0.4 (0 on the free-slip mirror)."""
     P = sim.parts
     sim.bed.update_ghosts(P)
-    f = neighbourhood(P, sim.bed, sim.free_surface, sim.h, sim.m, sim.rho0)
+    f = step_fields(P, sim.bed, sim.free_surface, sim.h, sim.m, sim.rho0)
     acc = sim.bed.shear_acceleration(P, f.nb, f.vol, sim.case.fluid.nu)
     assert acc is not None
     sel = (P.kind == FLUID) & (P.pos[:, 0] > 0.2) & (P.pos[:, 0] < 0.8)

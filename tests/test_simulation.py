@@ -5,7 +5,7 @@ from pathlib import Path
 import numpy as np
 
 from sphflume import case as C
-from sphflume.neighbours import find_neighbours
+from sphflume.neighbour_search import find_neighbours
 from sphflume.simulation import Simulation
 
 ROOT = Path(__file__).resolve().parents[1]

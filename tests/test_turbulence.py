@@ -11,9 +11,18 @@ CS, CI = 0.1, 0.0066
 
 
 def _stress(cloud, vel):
+    """tau/rho and nu_T of the SPS model (eq. 4): c_nu = (Cs dx)^2, c_k = C_I dx^2."""
     c = cloud
     G = op.velocity_gradient(*c.args, c.nb.fij, c.vol, c.L, vel)
-    return turbulence.sps_stress(G, (CS * c.dx) ** 2, CI * c.dx ** 2)
+    n = G.shape[0]
+    return turbulence.eddy_stress(G, np.full(n, (CS * c.dx) ** 2), np.full(n, CI * c.dx ** 2))
+
+
+def _mixing_length_stress(G, lm):
+    """tau/rho and nu_T with nu_T = l^2 |S| and the equilibrium k = nu_T |S| / C_mu^(1/2)
+    (MixingLength.coefficients)."""
+    l2 = np.asarray(lm, float) ** 2
+    return turbulence.eddy_stress(G, l2, l2 / np.sqrt(turbulence.C_MU))
 
 
 def test_sps_stress_of_a_linear_shear(cloud):
@@ -91,7 +100,7 @@ def test_mixing_length_carries_the_uniform_flow_stress():
     lm = turbulence.mixing_length(y, d, us, nu, kappa)
     G = np.zeros((y.size, 4))
     G[:, 1] = us / (kappa * y)
-    T, nut = turbulence.mixing_length_stress(G, lm)
+    T, nut = _mixing_length_stress(G, lm)
     damp = 1 - np.exp(-y * us / (nu * 26.0))
     np.testing.assert_allclose(T[:, 1], us ** 2 * (1 - y / d) * damp ** 2, rtol=1e-10)
     assert damp.min() > 0.6  # y+ >= 25 here: the damping is a correction
@@ -111,7 +120,7 @@ def test_rough_bed_mixing_length_is_undamped():
     np.testing.assert_allclose(lm, 0.41 * y * np.sqrt(1 - y / d), rtol=2e-4)
     G = np.zeros((y.size, 4))
     G[:, 1] = us / (0.41 * y)
-    T, _ = turbulence.mixing_length_stress(G, lm)
+    T, _ = _mixing_length_stress(G, lm)
     np.testing.assert_allclose(T[:, 1], us ** 2 * (1 - y / d), rtol=4e-4)
 
 

@@ -1,13 +1,21 @@
 """The bed interface, and the fixed wall + dummy bed (Koshizuka et al. 1998).
 
 Every bed kind answers the same calls from the time step; a bed made of particles
-(the fixed wall and its two dummy rows, built once by geometry.build) needs none of
-them, so it is the interface's plain form. The mirror bed (boundaries.mirror) makes
-ghosts every step and answers each call."""
+(the fixed wall and its two dummy rows, laid once with the flume) needs none of them,
+so it is the interface's plain form: hooks that do nothing and contributions that are
+zero. The mirror bed (boundaries.mirror) makes ghosts every step and answers each call."""
+
+import numpy as np
+
 
 class Bed:
     """What the time step asks of a bed, stage by stage. The defaults do nothing: a bed
     of WALL and DUMMY particles takes part in every operator as particles do."""
+
+    def rows(self, near_solid, side_walls):
+        """Which of the lattice points within 3 dx of the solid boundary become WALL and
+        DUMMY particles (near_solid), given those of a tank's end walls (side_walls)."""
+        return near_solid
 
     def update_ghosts(self, parts):
         """Before the neighbour search: remake ghost particles from the flow."""
@@ -22,12 +30,12 @@ class Bed:
         """Ghost velocity gradients from their sources' (for the SPS strain rate)."""
 
     def shear_acceleration(self, parts, nb, vol, nu):
-        """Acceleration of the fluid by a modelled bed shear stress, or None."""
-        return None
+        """Acceleration of the fluid by a modelled bed shear stress (N, 2): none here."""
+        return np.zeros((parts.n, 2))
 
     def ppe_roles(self, parts, role, rho0, gx, gy):
-        """Mark ghost rows of the PPE; returns the ghosts' pressure offsets or None."""
-        return None
+        """Mark ghost rows of the PPE; returns the ghosts' pressure offsets (Pa, N)."""
+        return np.zeros(parts.n)
 
     def keep_out(self, parts):
         """After the position update: put back fluid that crossed the bed line."""

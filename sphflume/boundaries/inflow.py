@@ -1,20 +1,22 @@
-"""The inflow at the upstream end: the paper's melting piston (its Fig. 1), the open
-inlet buffer, and the tank's closed end wall."""
+"""The inflow at the upstream end of a channel: the paper's melting piston (its Fig. 1)
+and the open inlet buffer, each laying its own three columns of particles."""
 
 import numpy as np
 
-from ..particles import FLUID
+from ..particles import FLUID, INFLOW_DUMMY, INFLOW_WALL, INLET
 from .rows import row_means, row_of
 
 
 class Inflow:
-    """What the time step asks of the upstream end. This plain form is a tank's wall:
-    it feeds nothing, and fluid behind it (x < -dx/2) has leaked through."""
+    """What the time step asks of the upstream end, stage by stage; the defaults do
+    nothing."""
 
     created = 0
 
-    def __init__(self, case, geometry):
-        self.dx = case.numerics.dx
+    def lay(self, first):
+        """The end's own particles, placed at slots from `first` on: (positions, kinds,
+        partners)."""
+        return np.zeros((0, 2)), np.zeros(0, np.int8), np.zeros(0, np.int64)
 
     def prescribe_pressure(self, parts, p_hydro):
         """Before the PPE: Dirichlet pressures of open inlet particles."""
@@ -31,7 +33,7 @@ class Inflow:
 
     def behind(self, parts):
         """Mask of the particles that are behind the upstream end (a leak if fluid)."""
-        return parts.pos[:, 0] < -0.5 * self.dx
+        return np.zeros(parts.n, bool)
 
     def state(self):
         return {}
@@ -54,11 +56,10 @@ class MeltingPiston(Inflow):
     """
 
     def __init__(self, case, geometry):
-        super().__init__(case, geometry)
-        pc = geometry.piston
-        self.sl = slice(pc.start, pc.stop)
-        self.front = pc.front
-        self.fluid_rows = pc.fluid_rows
+        self.dx = case.numerics.dx
+        self.yb = geometry.bed_height(0.0)
+        self.fluid_rows = np.arange(geometry.n_rows)  # the rows below the inflow depth
+        self.height = geometry.n_rows + case.inflow.extra_rows  # rows of a column
         self.x_melt = case.inflow.melt_offset * self.dx
         self.u_feed = case.flow.feed_velocity
         self.ramp = case.flow.ramp_time if case.flow.start == "rest" else 0.0
@@ -66,6 +67,20 @@ class MeltingPiston(Inflow):
         self.surface = geometry.surface
         self.sponge = (case.inflow.damping_length, case.inflow.damping_rate)
         self.created = 0
+
+    KINDS = (INFLOW_WALL, INFLOW_DUMMY, INFLOW_DUMMY)  # the front column, then the two behind
+
+    def lay(self, first):
+        """Three columns at x = -dx/2, -3dx/2, -5dx/2 from the bed up; each dummy takes the
+        pressure of the front column's particle in its row."""
+        dx = self.dx
+        rows = self.yb + (np.arange(self.height) + 0.5) * dx
+        pos = np.array([[x, y] for x in (-0.5 * dx, -1.5 * dx, -2.5 * dx) for y in rows])
+        self.front = first + np.arange(rows.size)
+        self.sl = slice(first, first + pos.shape[0])
+        kind = np.repeat(np.array(self.KINDS, np.int8), rows.size)
+        partner = np.where(kind == INFLOW_DUMMY, np.tile(self.front, 3), -1)
+        return pos, kind, partner.astype(np.int64)
 
     def velocity(self, t):
         """U_feed(t): ramped from rest over flow.ramp_time when the run starts at rest."""
@@ -123,17 +138,23 @@ class InletBuffer(MeltingPiston):
     prescribed (Dirichlet) pressure: no wall at the inlet, so no corner with the bed
     or the surface."""
 
+    KINDS = (INLET, INLET, INLET)
+
     def __init__(self, case, geometry):
         super().__init__(case, geometry)
-        n = self.front.size
-        self.row_index = self.front[:, None] + n * np.arange(3)[None, :]
+        n = self.height = geometry.n_rows  # as deep as the water
         eta = (np.arange(n) + 0.5) / n
         shape = (case.developed_shape(eta) if case.flow.inflow_profile == "developed"
                  else np.ones(n))
         self.row_shape = shape / shape.mean()  # the discharge stays U_feed d exactly
         self.hydrostatic = case.inflow.buffer_pressure == "hydrostatic"
         self.h = case.h
-        self.yb = geometry.bed_height(0.0)
+
+    def lay(self, first):
+        pos, kind, partner = super().lay(first)
+        n = self.front.size
+        self.row_index = self.front[:, None] + n * np.arange(3)[None, :]
+        return pos, kind, np.full(kind.size, -1, np.int64)
 
     def advance(self, parts, t, dt):
         ur = self.velocity(t + dt) * self.row_shape  # per row

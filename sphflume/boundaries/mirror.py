@@ -6,9 +6,9 @@ from numba import njit, prange
 
 from .. import operators as op
 from ..particles import DUMMY, FLUID, INFLOW_DUMMY, INFLOW_WALL, INLET, OUTFLOW
-from ..ppe import EXCLUDED, MIRRORED
+from ..pressure.assembly import EXCLUDED, MIRRORED
 from .bed import Bed
-from .wall_function import wall_shear_acceleration
+from .wall_function import WALL_FUNCTIONS
 
 
 @njit(cache=True, parallel=True)
@@ -71,12 +71,16 @@ class MirrorBed(Bed):
     def __init__(self, case, geometry):
         self.poly = np.ascontiguousarray(geometry.poly, float)
         self.reach = 2.0 * case.h
-        self.wall_function = case.bed.wall_function == "log-law"
-        self.roughness = case.bed.roughness
+        self.wall_function = WALL_FUNCTIONS[case.bed.wall_function](case)
         self.idx = np.zeros(0, np.int64)
         self.src = np.zeros(0, np.int64)
         self.normal = np.zeros((0, 2))
         self.reflections = 0  # particles put back across the bed (keep_out)
+
+    def rows(self, near_solid, side_walls):
+        """No bed particles (ghosts of the fluid stand there); a tank keeps its end walls,
+        corners included."""
+        return near_solid & side_walls
 
     def update_ghosts(self, parts):
         """Remake the ghosts from the particles' current positions and velocities."""
@@ -86,27 +90,25 @@ class MirrorBed(Bed):
         self.normal = nrm[keep]
         self.idx = parts.set_mirrors(mpos[keep], np.zeros((self.src.size, 2)), self.src)
         self.reflect_velocity(parts.vel)
-        return self.idx
 
     def keep_out(self, parts):
         """The bed is impermeable: a fluid particle that the step carried across the bed
         line changes place with its mirror image (position and velocity reflected, as
         its ghost would have come out; Cummins & Rudman's mirror bed has no repulsion of
-        its own). Returns the number put back."""
+        its own)."""
         k = parts.kind
         cand = np.flatnonzero((k == FLUID) | (k == OUTFLOW))
         _, mpos, nrm = reflect_across_polyline(parts.pos, cand, self.poly, self.reach)
         # signed distance s < 0 below the line: r_mirror - r = -2 s n
         crossed = ((mpos - parts.pos[cand]) * nrm).sum(1) > 0.0
         if not crossed.any():
-            return 0
+            return
         i, n = cand[crossed], nrm[crossed]
         parts.pos[i] = mpos[crossed]
         u = parts.vel[i]
         un = (u * n).sum(1)
         parts.vel[i] = u - 2.0 * np.minimum(un, 0.0)[:, None] * n
         self.reflections += int(i.size)
-        return int(i.size)
 
     def copy_density(self, rho):
         rho[self.idx] = rho[self.src]  # a ghost's own kernel is cut by the bed
@@ -126,9 +128,7 @@ class MirrorBed(Bed):
         G[self.idx] = (R @ g @ R).reshape(-1, 4)
 
     def shear_acceleration(self, parts, nb, vol, nu):
-        if not self.wall_function:
-            return None
-        return wall_shear_acceleration(self, parts, nb, vol, nu, self.roughness)
+        return self.wall_function(self, parts, nb, vol, nu)
 
     def ppe_roles(self, parts, role, rho0, gx, gy):
         """Ghost rows are MIRRORED (folded onto their source), ghosts of dummies stay out

@@ -1,5 +1,6 @@
-"""The outflow at the downstream end: the open outflow, and the tank's closed end
-wall."""
+"""The open outflow at the downstream end of a channel, by outflow.velocity: the
+paper's frozen particles, the row-wise extrapolation of the fluid upstream, and the
+same with a radiation condition for long waves."""
 
 import numpy as np
 
@@ -8,21 +9,16 @@ from .rows import row_means, row_of
 
 
 class Outflow:
-    """What the time step asks of the downstream end. This plain form is a tank's wall:
-    nothing leaves, and fluid past it (x > L + dx/2) has leaked through."""
+    """What the time step asks of the downstream end; the defaults do nothing."""
 
     deleted = 0
 
-    def __init__(self, case, geometry):
-        self.x_wall = case.flume.length + 0.5 * case.numerics.dx
-
-    def update(self, parts, q_in, dt=None):
+    def update(self, parts, q_in, dt):
         """After the position update: reclassify, prescribe and delete outflow particles."""
-        return 0
 
     def behind(self, parts):
         """Mask of the particles beyond the downstream end (a leak if fluid)."""
-        return parts.pos[:, 0] > self.x_wall
+        return np.zeros(parts.n, bool)
 
     def state(self):
         return {}
@@ -31,24 +27,87 @@ class Outflow:
         pass
 
 
-class OpenOutflow(Outflow):
-    """Open outflow: FLUID past x_out becomes OUTFLOW, with prescribed (Dirichlet)
-    pressure and velocity, and is deleted past x_out + buffer.
+class FrozenOutflow(Outflow):
+    """outflow.velocity = 'frozen', the paper's: FLUID past x_out becomes OUTFLOW, with
+    the velocity and pressure it had when it crossed (Dirichlet in the PPE), and is
+    deleted past x_out + buffer."""
 
-    velocity 'frozen': the paper, velocity and pressure frozen at crossing.
-    velocity 'extrapolated': every step, row-wise zero-gradient values from the
-    fluid within 2h upstream of x_out; the velocity is scaled so that the outflow
-    discharge equals the inflow's (a plain extrapolation fed the bed's
-    deceleration back and the flume filled up); no row runs backwards (u >= 0) and the
-    bed row's v is never negative.
-    velocity 'radiating': the same, with the discharge q_in + sqrt(g d) (eta - d).
-    """
+    def __init__(self, case, geometry):
+        self.x_out = geometry.x_out
+        self.x_del = self.x_out + case.outflow.buffer
+        self.dx, self.h, self.depth = case.numerics.dx, case.h, case.flow.depth
+        self.yb = float(geometry.bed_height(self.x_out))
+        self.deleted = 0
+
+    def update(self, parts, q_in, dt):
+        x = parts.pos[:, 0]
+        cross = (parts.kind == FLUID) & (x > self.x_out)
+        parts.kind[cross] = OUTFLOW
+        self.prescribe(parts, q_in, dt)
+        gone = (parts.kind == OUTFLOW) & (x > self.x_del)
+        k = int(gone.sum())
+        if k:
+            parts.remove(gone)
+            self.deleted += k
+
+    def prescribe(self, parts, q_in, dt):
+        """The OUTFLOW particles' velocity and pressure (frozen: as they crossed)."""
+
+    def state(self):
+        return dict(deleted=self.deleted)
+
+    def set_state(self, s):
+        self.deleted = int(s["deleted"])
+
+
+class ExtrapolatedOutflow(FrozenOutflow):
+    """outflow.velocity = 'extrapolated': every step, row-wise zero-gradient values from
+    the fluid within 2h upstream of x_out; the velocity is scaled so that the outflow
+    discharge equals the inflow's (a plain extrapolation fed the bed's deceleration
+    back and the flume filled up); no row runs backwards (u >= 0) and the bed row's v
+    is never negative. A long wave reflects from it as from a wall."""
+
+    def target_discharge(self, parts, q_in, dt):
+        """The discharge the outflow rows are scaled to: the inflow's."""
+        return q_in
+
+    def prescribe(self, parts, q_in, dt):
+        x, y = parts.pos[:, 0], parts.pos[:, 1]
+        up = (parts.kind == FLUID) & (x > self.x_out - 2 * self.h)
+        out = parts.kind == OUTFLOW
+        if not up.any() or not out.any():
+            return
+        ok, (u, v, p) = row_means(y[up], self.yb, self.dx,
+                                  (parts.vel[up, 0], parts.vel[up, 1], parts.p[up]))
+        # no inflow through an outflow: a zero-gradient u lets a slow near-bed row run
+        # backwards, and its OUTFLOW particles then drift upstream of x_out (measured,
+        # laminar-d010 at dx = 0.005: the bed rows at -0.05 to -0.12 m/s from 6 s on,
+        # frozen particles at x_out - 2 dx by 16 s, the corner emptied, its bed went dry
+        # and a particle was thrown through it at 16.2 s)
+        u = np.maximum(u, 0.0)
+        q = u[ok].sum() * self.dx
+        q_out = self.target_discharge(parts, q_in, dt)
+        if q > 0 and q_out > 0:
+            u *= q_out / q
+        bo = row_of(y[out], self.yb, self.dx, u.size)
+        parts.vel[out, 0] = u[bo]
+        # the bed row never sinks: an OUTFLOW particle does not feel the bed, and a
+        # negative row-mean v carried one through the wall line in its 2 s in the buffer
+        # (x = 3.559 m at dx = 0.01); v = 0 for all rows (a rigid outflow surface) blew
+        # the flow up just upstream of x_out at t = 7.2-7.5 s in three dx = 0.005 runs
+        v[0] = max(v[0], 0.0)
+        parts.vel[out, 1] = v[bo]
+        parts.p[out] = p[bo]
+
+
+class RadiatingOutflow(ExtrapolatedOutflow):
+    """outflow.velocity = 'radiating': the extrapolated rows scaled to the discharge
+    q_in + sqrt(g d) (eta - d), eta the depth just upstream (Sommerfeld's condition for
+    the long wave: its flux perturbation is c eta'), so that long waves leave the flume."""
 
     def __init__(self, case, geometry):
         super().__init__(case, geometry)
-        self.x_out = geometry.x_out
-        self.depth = case.flow.depth
-        # long-wave speed for the radiation condition (gravity normal to the bed)
+        # long-wave speed (gravity normal to the bed)
         self.c_wave = float(np.sqrt(abs(case.gvec[1]) * case.flow.depth))
         self.window = max(0.1, 4 * case.h)
         # the depth is low-passed over the wave's transit time through the window: the
@@ -56,29 +115,8 @@ class OpenOutflow(Outflow):
         # (measured: 2% rms, 8.5% max of q a step at dx = 0.01)
         self.tau = self.window / self.c_wave
         self.eta = None
-        self.x_del = self.x_out + case.outflow.buffer
-        self.mode = case.outflow.velocity
-        self.dx = case.numerics.dx
-        self.h = case.h
-        self.poly = geometry.poly
-        self.deleted = 0
 
-    def update(self, parts, q_in, dt=None):
-        """Reclassify, prescribe and delete; returns the number deleted. dt (s) drives
-        the low-pass of the radiating condition's depth (None: no filtering)."""
-        x = parts.pos[:, 0]
-        cross = (parts.kind == FLUID) & (x > self.x_out)
-        parts.kind[cross] = OUTFLOW
-        if self.mode != "frozen":
-            self._extrapolate(parts, q_in, dt)
-        gone = (parts.kind == OUTFLOW) & (x > self.x_del)
-        k = int(gone.sum())
-        if k:
-            parts.remove(gone)
-            self.deleted += k
-        return k
-
-    def outlet_depth(self, parts, yb):
+    def outlet_depth(self, parts):
         """Depth just upstream of x_out: the mean over columns of width dx (within
         `window`) of the highest fluid particle, plus dx/2 (the initial top row
         sits dx/2 below the surface d)."""
@@ -91,47 +129,15 @@ class OpenOutflow(Outflow):
         top = np.full(col.max() + 1, -np.inf)
         np.maximum.at(top, col, y[sel])
         top = top[np.isfinite(top)]
-        return float(top.mean()) + 0.5 * self.dx - yb
+        return float(top.mean()) + 0.5 * self.dx - self.yb
 
-    def _extrapolate(self, parts, q_in, dt):
-        x, y = parts.pos[:, 0], parts.pos[:, 1]
-        yb = np.interp(self.x_out, self.poly[:, 0], self.poly[:, 1])
-        up = (parts.kind == FLUID) & (x > self.x_out - 2 * self.h)
-        out = parts.kind == OUTFLOW
-        if not up.any() or not out.any():
-            return
-        ok, (u, v, p) = row_means(y[up], yb, self.dx,
-                                  (parts.vel[up, 0], parts.vel[up, 1], parts.p[up]))
-        # no inflow through an outflow: a zero-gradient u lets a slow near-bed row run
-        # backwards, and its OUTFLOW particles then drift upstream of x_out (measured,
-        # laminar-d010 at dx = 0.005: the bed rows at -0.05 to -0.12 m/s from 6 s on,
-        # frozen particles at x_out - 2 dx by 16 s, the corner emptied, its bed went dry
-        # and a particle was thrown through it at 16.2 s)
-        u = np.maximum(u, 0.0)
-        q = u[ok].sum() * self.dx
-        if self.mode == "radiating":
-            # Sommerfeld condition for the long wave leaving the flume: its flux
-            # perturbation is c eta' (c = sqrt(g d)), so q = q_in + c (eta - d)
-            eta = self.outlet_depth(parts, yb)
-            if self.eta is None or dt is None:
-                self.eta = eta
-            else:
-                self.eta += min(1.0, dt / self.tau) * (eta - self.eta)
-            q_in = q_in + self.c_wave * (self.eta - self.depth)
-        if q > 0 and q_in > 0:
-            u *= q_in / q
-        bo = row_of(y[out], yb, self.dx, u.size)
-        parts.vel[out, 0] = u[bo]
-        # the bed row never sinks: an OUTFLOW particle does not feel the bed, and a
-        # negative row-mean v carried one through the wall line in its 2 s in the buffer
-        # (x = 3.559 m at dx = 0.01); v = 0 for all rows (a rigid outflow surface) blew
-        # the flow up just upstream of x_out at t = 7.2-7.5 s in three dx = 0.005 runs
-        v[0] = max(v[0], 0.0)
-        parts.vel[out, 1] = v[bo]
-        parts.p[out] = p[bo]
-
-    def behind(self, parts):
-        return np.zeros(parts.n, bool)
+    def target_discharge(self, parts, q_in, dt):
+        eta = self.outlet_depth(parts)
+        if self.eta is None:
+            self.eta = eta
+        else:
+            self.eta += min(1.0, dt / self.tau) * (eta - self.eta)
+        return q_in + self.c_wave * (self.eta - self.depth)
 
     def state(self):
         return dict(deleted=self.deleted, eta=self.eta)

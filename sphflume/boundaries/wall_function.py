@@ -61,3 +61,28 @@ def wall_shear_acceleration(mirror, parts, nb, vol, nu, ks=0.0):
     t = ut / np.maximum(speed, 1e-12)[:, None]
     acc[src] = -(us * us * weight)[:, None] * t
     return acc
+
+
+class FreeSlip:
+    """bed.wall_function = 'none': the mirror bed exerts no shear stress (the paper's
+    Appendix I)."""
+
+    def __init__(self, case):
+        pass
+
+    def __call__(self, mirror, parts, nb, vol, nu):
+        return np.zeros((parts.n, 2))
+
+
+class LogLawWall(FreeSlip):
+    """bed.wall_function = 'log-law': tau_w = rho u*^2 of the law of the wall of a
+    smooth bed or of roughness bed.roughness (wall_shear_acceleration)."""
+
+    def __init__(self, case):
+        self.roughness = case.bed.roughness
+
+    def __call__(self, mirror, parts, nb, vol, nu):
+        return wall_shear_acceleration(mirror, parts, nb, vol, nu, self.roughness)
+
+
+WALL_FUNCTIONS = {"none": FreeSlip, "log-law": LogLawWall}  # bed.wall_function

@@ -33,6 +33,11 @@ class Case:
         return 1.2 * self.numerics.dx
 
     @property
+    def m(self):
+        """The particle mass rho0 dx^2 (per unit width), the same for every particle."""
+        return self.fluid.rho0 * self.numerics.dx ** 2
+
+    @property
     def theta(self):
         return math.atan(self.flume.slope)
 

@@ -4,6 +4,9 @@ of the wall time."""
 
 import math
 
+from ..flume import FLUMES
+from ..geometry import build
+
 # measured time-stepping rate of laminar-d010 at dx = 0.005 on 2 threads (`make run`,
 # 2026-12-17: 0.24 M particle-steps/s in a slow hour of a shared machine, 0.33 M in the
 # benchmark); the estimate scales with the particle count
@@ -13,11 +16,10 @@ LAMINAR_RE = 500.0  # open-channel flow, Re = U_mean d / nu: laminar below about
 
 def derived(case):
     """(name, value, unit) rows of what the case implies."""
-    from ..geometry import build
     c, rows = case, []
     g, d, nu = c.fluid.gravity, c.flow.depth, c.fluid.nu
     u = c.flow.feed_velocity
-    if c.flume.type == "channel":
+    if FLUMES[c.flume.type].flowing:
         if c.flume.slope > 0:
             rows.append(("U_max of eq. (20)" if not c.turbulent else "u* = sqrt(g d S0)",
                          c.u_max if not c.turbulent else c.u_star, "m/s"))
@@ -26,7 +28,7 @@ def derived(case):
                  ("Froude number U_feed / sqrt(g d)", u / math.sqrt(g * d), "-"),
                  ("estimated development length", c.development_length(max(u, 1e-12)), "m"),
                  ("transit time to the section", c.output.section / max(u, 1e-12), "s")]
-    parts, _ = build(c)
+    parts = build(c)[0]
     n = int(parts.physical().sum())
     dt = c.numerics.dt if c.numerics.dt != "auto" else adaptive_dt_estimate(c)
     steps = math.ceil(c.run.t_end / dt)
@@ -51,7 +53,7 @@ def adaptive_dt_estimate(c):
 def regime_warnings(case):
     """A laminar case outside the laminar range, a supercritical flow."""
     c, out = case, []
-    if c.flume.type != "channel" or c.flow.feed_velocity <= 0:
+    if not FLUMES[c.flume.type].flowing or c.flow.feed_velocity <= 0:
         return out
     u, d = c.flow.feed_velocity, c.flow.depth
     re, fr = u * d / c.fluid.nu, u / math.sqrt(c.fluid.gravity * d)

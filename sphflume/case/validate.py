@@ -8,6 +8,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ..flume import FLUMES
 from ..hydraulics import log_law_mean
 from .fields import SECTIONS
 from .model import Case
@@ -137,7 +138,7 @@ def _feed_and_length(c):
     development length plus the measured section) where not given."""
     fl, flow, num = c.flume, c.flow, c.numerics
     u, length = flow.feed_velocity, fl.length
-    if fl.type == "tank":
+    if not FLUMES[fl.type].flowing:
         if length is None:
             raise CaseError("flume.length", None, "must be given for a tank")
         return (0.0 if u is None else u), length
@@ -175,7 +176,7 @@ def _output_times(c, length, remarks):
     checked against the flume and clamped to the run."""
     section = c.output.section
     if section is None:
-        section = (length - c.flume.measured_length / 2) if c.flume.type == "channel" else length / 2
+        section = FLUMES[c.flume.type].default_section(length, c.flume.measured_length)
     if not 0 < section < length:
         raise CaseError("output.section", section, f"must lie inside the flume, 0 < x < {length:g} m")
     window = c.output.average_window
@@ -186,7 +187,7 @@ def _output_times(c, length, remarks):
     for x in sections[1:]:
         if not 0 < x < length:
             raise CaseError("output.sections", x, f"must lie inside the flume, 0 < x < {length:g} m")
-    x_hi = length + (c.outflow.buffer or 0.0) if c.flume.type == "channel" else length
+    x_hi = FLUMES[c.flume.type].x_extent(length, c.outflow.buffer or 0.0)
     bed = c.flume.bed or [[0.0, 0.0], [1.0, 0.0]]
     for pt in o.probes:
         if not 0 <= pt[0] <= x_hi:
@@ -360,7 +361,8 @@ def warnings_for(c):
     from .preflight import regime_warnings
     out = list(c.remarks) + regime_warnings(c)
     # a developed inflow has no development zone
-    if (c.flume.type == "channel" and c.fluid.nu > 0 and c.flow.feed_velocity > 0
+    flowing = FLUMES[c.flume.type].flowing
+    if (flowing and c.fluid.nu > 0 and c.flow.feed_velocity > 0
             and c.flow.inflow_profile == "uniform"):
         ldev = c.development_length(c.flow.feed_velocity)
         if c.output.section < ldev:
@@ -368,7 +370,7 @@ def warnings_for(c):
             out.append(f"output.section = {c.output.section:g} m lies inside the estimated "
                        f"development zone ({ldev:.2f} m, {src}): the profile "
                        "will not be developed")
-    if c.flume.type == "channel" and c.flow.feed_velocity > 0 and c.flow.start != "developed":
+    if flowing and c.flow.feed_velocity > 0 and c.flow.start != "developed":
         # the profile window must see fluid that entered through the inlet
         transit = c.output.section / c.flow.feed_velocity
         if c.run.t_end - c.output.average_window < transit:

@@ -6,26 +6,27 @@ from pathlib import Path
 
 import numpy as np
 
+from ..case import load
+from ..flume import FLUMES
+from ..geometry import frame
 from ..io import output
 from ..particles import FLUID
 from .budget import carried_fraction, shear_stress_budget
 from .profiles import fit_power_law, profile_errors
 from .sampler import ProfileSampler, reference_profile
-from .sections import uniform_bed
 
 
 def _channel_run(run_dir, option, value, unit):
-    """(folder, case, geometry) of a channel run's folder; `option` = value must be
-    > 0 (a ValueError naming it otherwise)."""
-    from ..case import load
-    from ..geometry import build
+    """(folder, case, geometry, flume kind) of a channel run's folder; `option` = value
+    must be > 0 (a ValueError naming it otherwise)."""
     d = Path(run_dir)
     case = load(d / "case.toml")
-    if case.flume.type != "channel":
+    flume = FLUMES[case.flume.type](case)
+    if not flume.flowing:
         raise ValueError(f"{d}: a {case.flume.type} has no channel profile")
     if not value > 0:
         raise ValueError(f"{option} = {value!r}: must be > 0 {unit}")
-    return d, case, build(case)[1]
+    return d, case, frame(case, flume), flume
 
 
 def window_profiles(run_dir, window):
@@ -33,8 +34,8 @@ def window_profiles(run_dir, window):
     from a run's snapshots (the runner's MLS interpolation at the same points), each
     against the case's references: how a user judges that a run has become steady.
     Returns the rows (dicts) and writes them to RUN/profile_windows.csv."""
-    d, case, geo = _channel_run(run_dir, "--window", window, "s")
-    sampler = ProfileSampler(case, geo)
+    d, case, geo, flume = _channel_run(run_dir, "--window", window, "s")
+    sampler = ProfileSampler(case, geo, flume)
     y, depth = sampler.y, geo.depth
     bins = {}
     tol = min(0.01 * window, 0.5 * case.output.interval)
@@ -50,7 +51,7 @@ def window_profiles(run_dir, window):
         acc[0] += u
         acc[1] += 1
     rows, prev = [], None
-    uniform = uniform_bed(case, geo, case.output.section)
+    uniform = flume.uniform_at(geo, case.output.section)
     for k in sorted(bins):
         u = bins[k][0] / bins[k][1]
         ref = reference_profile(case, y, depth, u)
@@ -89,12 +90,12 @@ def stress_budget(run_dir, t0=None, reach=0.5, case=None, geometry=None):
     fraction). A finished simulation passes its own case and geometry, so that the
     folder's case.toml is not reloaded and the geometry not rebuilt."""
     if case is None or geometry is None:
-        d, case, geometry = _channel_run(run_dir, "--reach", reach, "m")
+        d, case, geometry, _ = _channel_run(run_dir, "--reach", reach, "m")
     else:
         d = Path(run_dir)
     x1 = case.output.section
     x0 = max(x1 - reach, 0.0)
-    if not uniform_bed(case, geometry, x1):
+    if not geometry.level_up_to(x1 + 2 * case.h):
         raise ValueError(f"{d}: the bed from the inflow to the section x = {x1:g} m is not the "
                          "uniform channel's flat bed, and the budget measures a uniform flow's "
                          "g S0 (d - y)")

@@ -5,7 +5,6 @@ import numpy as np
 
 from ..hydraulics import laminar_profile, power_law_profile
 from ..particles import FLUID, OUTFLOW
-from .averages import Averages
 from .interpolation import interpolate
 from .profiles import power_law_amplitude, profile_points
 
@@ -14,14 +13,14 @@ class ProfileSampler:
     """Time average of the velocity profile at x = section (MLS kernel interpolation
     of the fluid velocity at the particle-row heights), over the final window."""
 
-    def __init__(self, case, geometry):
+    def __init__(self, case, geometry, flume):
         self.case = case
         dx = case.numerics.dx
         # the sections, the inflow line, the bed line and the field grid (channels)
-        self.averages = Averages(case, geometry) if case.flume.type == "channel" else None
+        self.averages = flume.averages(geometry)
         bed = float(geometry.bed_height(case.output.section))
         # the water column at rest over the local bed: the lattice depth over a uniform bed
-        column = geometry.surface - bed if case.flume.type == "channel" else geometry.depth
+        column = flume.water_column(geometry, bed)
         self.points, self.y = profile_points(case.output.section, column, dx, bed)
         self.t_start = case.run.t_end - case.output.average_window
         self.next_t = self.t_start
@@ -39,7 +38,7 @@ class ProfileSampler:
         points, or at `points` (a run's state or a snapshot's arrays)."""
         f = (kind == FLUID) | (kind == OUTFLOW)
         c = self.case
-        vol = c.fluid.rho0 * c.numerics.dx ** 2 / rho[f]
+        vol = c.m / rho[f]
         return interpolate(pos[f], vol, values[f], self.points if points is None else points,
                            c.h, "mls")
 

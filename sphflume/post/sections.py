@@ -12,14 +12,6 @@ from .sampler import reference_profile
 MIN_RECIRCULATION = 2.0  # a reversed near-bed flow shorter than this many h is noise
 
 
-def uniform_bed(case, geometry, x):
-    """True where the uniform channel's references hold at x: the bed is flat at the
-    inflow level from the inflow to 2 h past x (the flow has met no change of bed)."""
-    poly, x1 = geometry.poly, x + 2 * case.h
-    xs = np.concatenate([poly[(poly[:, 0] >= 0.0) & (poly[:, 0] <= x1), 0], [0.0, x1]])
-    return bool(np.all(np.abs(geometry.bed_height(xs) - geometry.bed_height(0.0)) < 1e-9))
-
-
 def section_profiles(case, geometry, averages):
     """Per section: its table (heights above the local bed up to the averaged surface,
     u, v, p, p's standard deviation over time, wet fraction and, over the uniform
@@ -37,7 +29,7 @@ def section_profiles(case, geometry, averages):
         s = dict(x_m=x, bed_m=round(bed, 6), depth_m=round(depth, 5), samples=avg.samples,
                  u_mean_m_per_s=round(float(np.mean(cols["u"])), 5) if keep.any() else None,
                  reference=None)
-        if keep.any() and uniform_bed(case, geometry, x) and case.u_max > 0:
+        if keep.any() and geometry.level_up_to(x + 2 * case.h) and case.u_max > 0:
             ref = reference_profile(case, cols["y"], geometry.depth, cols["u"])
             cols["u_ref"] = ref
             s["reference"] = "eq. (21), m = 6" if case.turbulent else "eq. (20)"

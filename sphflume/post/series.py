@@ -35,6 +35,6 @@ class Series:
         flow = (P.kind == FLUID) | (P.kind == OUTFLOW)
         k = np.floor((P.pos[flow, 0] - lv.x0) / lv.width).astype(np.int64)
         inside = (k >= 0) & (k < lv.n)
-        vol = self.case.fluid.rho0 * self.case.numerics.dx ** 2 / P.rho[flow]
+        vol = self.case.m / P.rho[flow]
         q = np.bincount(k[inside], weights=(P.vel[flow, 0] * vol)[inside], minlength=lv.n) / lv.width
         return [dict(t=t, x=float(x), eta=float(e), q=float(qq)) for x, e, qq in zip(lv.x, eta, q)]

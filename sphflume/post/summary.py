@@ -9,7 +9,7 @@ from ..particles import FLUID
 from .profiles import fit_power_law, profile_errors
 from .run_folder import stress_budget
 from .sampler import reference_profile
-from .sections import inflow_pressure, section_profiles, separation, uniform_bed
+from .sections import inflow_pressure, section_profiles, separation
 
 
 def summarise(case, sim, sampler, out, wall, particle_steps):
@@ -25,19 +25,18 @@ def summarise(case, sim, sampler, out, wall, particle_steps):
         **sim.accounting(),
     )
     s.update(sim.bed.summary())
-    if case.flume.type == "channel":
+    if sim.flume.flowing:
         if case.turbulent:
             s["u_star_m_per_s"] = case.u_star
         else:
             s["u_max_eq20_m_per_s"] = case.u_max
         s["feed_velocity_m_per_s"] = case.flow.feed_velocity
     mean = sampler.mean()
-    uniform = case.flume.type == "channel" and uniform_bed(case, sim.geometry,
-                                                           case.output.section)
+    uniform = sim.flume.uniform_at(sim.geometry, case.output.section)
     if mean is not None and sampler.averages is not None:
         s.update(_averages(case, sim, sampler.averages, out, uniform))
     if mean is not None:
-        if case.flume.type == "tank":
+        if not sim.flume.flowing:
             s.update(_tank_section(case, sim, sampler, out, *mean))
         elif uniform:
             s.update(_channel_section(case, sim, sampler, out, *mean))

@@ -18,7 +18,7 @@ import numpy as np
 import scipy.sparse as sp
 from numba import njit, prange
 
-from .operators import ETA2
+from ..operators import ETA2
 
 UNKNOWN = 0
 DIRICHLET = 1

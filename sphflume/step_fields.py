@@ -6,7 +6,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from . import operators as op
-from .neighbours import Neighbours, find_neighbours
+from .neighbour_search import Neighbours, find_neighbours
 from .particles import FLUID, MIRROR
 
 
@@ -43,7 +43,7 @@ class StepFields:
         return self.kind == MIRROR
 
 
-def neighbourhood(parts, bed, free_surface, h, m, rho0):
+def step_fields(parts, bed, free_surface, h, m, rho0):
     """Stage 1: pairs within 2h, rho by eq. (14) (ghosts: their source's), the
     geometry of the kernel (div r, L, normal), the free surface and the dry walls.
     Dry walls (and their dummies) stand in air: they leave the pressure operators, or

@@ -3,7 +3,7 @@
 import numpy as np
 
 from sphflume import case as C
-from sphflume.neighbourhood import neighbourhood
+from sphflume.step_fields import step_fields
 from sphflume.particles import FLUID, WALL
 from sphflume.simulation import Simulation
 
@@ -15,7 +15,7 @@ def test_still_tank_fields():
                      "flow": {"depth": 0.2}, "numerics": {"dx": 0.01}})
     sim = Simulation(c)
     P = sim.parts
-    f = neighbourhood(P, sim.bed, sim.free_surface, sim.h, sim.m, sim.rho0)
+    f = step_fields(P, sim.bed, sim.free_surface, sim.h, sim.m, sim.rho0)
     fluid, y = P.kind == FLUID, P.pos[:, 1]
     inner = fluid & (y > 0.05) & (y < 0.15) & (np.abs(P.pos[:, 0] - 0.15) < 0.1)
     assert np.abs(f.rho[inner] / 1000 - 1).max() < 0.003

@@ -1,0 +1,134 @@
+"""The flume's kind, chosen once from flume.type: a channel (an inflow upstream, an open
+outflow downstream, a uniform flow to compare with) or a tank (a closed box of still
+water, compared with hydrostatics). Each holds what differs between the two: the
+computational box and its solid walls, the ends, where the water starts and how fast,
+and the default measured section."""
+
+import numpy as np
+
+from .boundaries import INFLOWS, OUTFLOWS, EndWall
+from .particles import FLUID, OUTFLOW
+from .post.averages import Averages
+
+
+class Channel:
+    """flume.type = 'channel': the inflow columns stand upstream of x = 0, the outflow
+    buffer past x_out = L; the solid boundary is the bed polyline alone."""
+
+    name = "channel"
+    flowing = True  # a flow to measure: sections, budget, windows against the uniform flow
+
+    def __init__(self, case):
+        self.case = case
+        self.length = case.flume.length
+
+    @staticmethod
+    def default_section(length, measured_length):
+        """The middle of the measured reach, the last measured_length of the flume."""
+        return length - measured_length / 2
+
+    @staticmethod
+    def x_extent(length, buffer):
+        """The largest x a probe may stand at: the end of the outflow buffer."""
+        return length + buffer
+
+    def box(self, poly):
+        """(x_lo, x_hi, solid boundary polyline) of the computational box: the inflow
+        columns upstream, the outflow buffer downstream."""
+        c = self.case
+        dx, h = c.numerics.dx, c.h
+        return -2.8 * dx - 2 * h - dx, self.length + c.outflow.buffer + 2 * h + dx, poly
+
+    def side_walls(self, pts):
+        """Mask of the points inside the flume's end walls (a channel has none)."""
+        return np.zeros(pts.shape[0], bool)
+
+    def water(self, pts):
+        """Mask of the lattice points of the initial water between the ends."""
+        return (pts[:, 0] > 0) & (pts[:, 0] < self.length + self.case.outflow.buffer)
+
+    def water_kinds(self, pts):
+        """FLUID, OUTFLOW past x_out."""
+        return np.where(pts[:, 0] > self.length, OUTFLOW, FLUID)
+
+    def start_velocity(self):
+        """The initial streamwise velocity: U_feed, or rest."""
+        flow = self.case.flow
+        return flow.feed_velocity if flow.start != "rest" else 0.0
+
+    def x_out(self):
+        return float(self.length)
+
+    def ends(self, geometry):
+        """The inflow (by inflow.treatment) and the outflow (by outflow.velocity)."""
+        c = self.case
+        return (INFLOWS[c.inflow.treatment](c, geometry),
+                OUTFLOWS[c.outflow.velocity](c, geometry))
+
+    # what is measured -------------------------------------------------------------
+    def uniform_at(self, geometry, x):
+        """Do the uniform flow's references (eqs. 20, 21) hold at x? Over a bed flat
+        from the inflow to 2 h past x."""
+        return geometry.level_up_to(x + 2 * self.case.h)
+
+    def water_column(self, geometry, bed):
+        """The water column at rest over a local bed level: to the inflow's surface."""
+        return geometry.surface - bed
+
+    def averages(self, geometry):
+        """The time averages beyond the section (post.averages): the sections, the
+        inflow line, the bed line and the field grid."""
+        return Averages(self.case, geometry)
+
+
+class Tank(Channel):
+    """flume.type = 'tank': a closed box, walls at x = 0 and x = L closing the bed."""
+
+    name = "tank"
+    flowing = False
+
+    @staticmethod
+    def default_section(length, measured_length):
+        return length / 2
+
+    @staticmethod
+    def x_extent(length, buffer):
+        return length
+
+    def box(self, poly):
+        c, L = self.case, self.length
+        dx, H = c.numerics.dx, c.flume.height
+        yb0, yb1 = np.interp([0.0, L], poly[:, 0], poly[:, 1])
+        inner = poly[(poly[:, 0] > 0) & (poly[:, 0] < L)]
+        wall = np.vstack([[0.0, yb0 + H], [0.0, yb0], inner, [L, yb1], [L, yb1 + H]])
+        return -3 * dx, L + 3 * dx, wall
+
+    def side_walls(self, pts):
+        return (pts[:, 0] < 0) | (pts[:, 0] > self.length)
+
+    def water(self, pts):
+        return np.ones(pts.shape[0], bool)
+
+    def water_kinds(self, pts):
+        return np.full(pts.shape[0], FLUID)
+
+    def start_velocity(self):
+        return 0.0
+
+    def x_out(self):
+        return None
+
+    def ends(self, geometry):
+        return EndWall.upstream(self.case, geometry), EndWall.downstream(self.case, geometry)
+
+    def uniform_at(self, geometry, x):
+        return False  # still water: the reference is hydrostatic
+
+    def water_column(self, geometry, bed):
+        return geometry.depth
+
+    def averages(self, geometry):
+        return None
+
+
+FLUMES = {"channel": Channel, "tank": Tank}  # flume.type
