@@ -12,8 +12,8 @@ Indices are unsigned (no wrap-around test in numba's indexing).
 """
 
 import numpy as np
-from numba import njit, prange, types
-from numba.typed import List
+import scipy.sparse as sp
+from numba import njit, prange
 
 ROWS_PER_BLOCK = 2048  # a block of the hybrid smoother: at least this many rows
 MAX_BLOCKS = 16
@@ -256,10 +256,12 @@ def _csr(M):
     return (np.ascontiguousarray(M.indptr, np.uint64), ix, np.ascontiguousarray(M.data, np.float64))
 
 
-def _csr_lists():
-    """Typed lists (empty lists too, for a one-level hierarchy) of CSR arrays."""
-    return (List.empty_list(types.uint64[::1]), List.empty_list(types.uint32[::1]),
-            List.empty_list(types.float64[::1]))
+_EMPTY = sp.csr_matrix((0, 0))
+
+
+def _csr_tuples(matrices):
+    """(indptr, indices, data) of each matrix, as three tuples."""
+    return tuple(zip(*(_csr(M) for M in matrices)))
 
 
 class Hierarchy:
@@ -269,26 +271,23 @@ class Hierarchy:
     def __init__(self, levels, P, R):
         """levels: the level matrices A_0 (finest) .. A_L (coarsest, solved densely);
         P, R: the prolongators and restrictions between them (scipy CSR)."""
-        self.A_ip, self.A_ix, self.A_dat = _csr_lists()
-        self.P_ip, self.P_ix, self.P_dat = _csr_lists()
-        self.R_ip, self.R_ix, self.R_dat = _csr_lists()
-        for lists, matrices in (((self.A_ip, self.A_ix, self.A_dat), levels),
-                                ((self.P_ip, self.P_ix, self.P_dat), P),
-                                ((self.R_ip, self.R_ix, self.R_dat), R)):
-            for M in matrices:
-                for lst, arr in zip(lists, _csr(M)):
-                    lst.append(arr)
+        # tuples of arrays, not numba typed lists: a tuple passes into the compiled
+        # solver as it is, where a typed list's Python-side operations compile anew in
+        # every process (3.6 s at each start); an empty P, R (one level) is padded with
+        # one empty matrix that no loop reads
+        self.A_ip, self.A_ix, self.A_dat = _csr_tuples(levels)
+        self.P_ip, self.P_ix, self.P_dat = _csr_tuples(P or [_EMPTY])
+        self.R_ip, self.R_ix, self.R_dat = _csr_tuples(R or [_EMPTY])
         self.blocks = np.array([n_blocks(A.shape[0]) for A in levels], np.int64)
         self.coarse_inv = np.linalg.inv(levels[-1].toarray())
-        self.xs, self.bs, self.rs, self.xos = List(), List(), List(), List()
-        for A in levels:
-            for lst in (self.xs, self.bs, self.rs, self.xos):
-                lst.append(np.zeros(A.shape[0]))
+        self.xs, self.bs, self.rs, self.xos = (tuple(np.zeros(A.shape[0]) for A in levels)
+                                               for _ in range(4))
 
     def set_finest(self, A):
         """The current matrix on the finest level (the coarse ones stay those of the set-up)."""
         ip, ix, dat = _csr(A)
-        self.A_ip[0], self.A_ix[0], self.A_dat[0] = ip, ix, dat
+        self.A_ip, self.A_ix, self.A_dat = ((ip,) + self.A_ip[1:], (ix,) + self.A_ix[1:],
+                                            (dat,) + self.A_dat[1:])
 
     def residual_norm(self, b, x):
         """|b - A x| on the finest level, on all threads."""
