@@ -12,7 +12,7 @@ from pathlib import Path
 
 import pandas as pd
 
-from sphflume.io.figures import _pyplot, _save
+from sphflume import figures
 
 
 def main(argv=None):
@@ -20,10 +20,8 @@ def main(argv=None):
     ap.add_argument("runs", nargs="+", type=Path)
     ap.add_argument("--out", type=Path, required=True)
     a = ap.parse_args(argv)
-    plt = _pyplot()
-    fig, ax = plt.subplots(figsize=(5, 5))
-    styles = iter(["--", ":", "-.", (0, (3, 1, 1, 1))])
-    for i, run in enumerate(a.runs):
+    curves = []
+    for run in a.runs:
         try:
             table = pd.read_csv(run / "inflow_pressure.csv")
             s = json.loads((run / "summary.json").read_text())["inflow_pressure"]
@@ -31,19 +29,15 @@ def main(argv=None):
         except (OSError, KeyError, ValueError) as e:
             print(f"inflow_pressure.py: {run}: not a finished channel run ({e})", file=sys.stderr)
             return 2
-        if i == 0:
-            ax.plot(table["p_ref_Pa"], table["y_m"], "k-", label="hydrostatic")
+        if not curves:
+            reference = (table["p_ref_Pa"], table["y_m"], "hydrostatic")
         xsph = case["numerics"].get("xsph", 0.2)
-        ax.plot(table["p_Pa"], table["y_m"], linestyle=next(styles), lw=1.5,
-                label=f"{case['case']['name']}, XSPH {xsph:g}: L2 {100 * s['l2_error']:.2f}%, "
-                      f"noise {100 * s['noise']:.2f}%")
-    ax.set_xlabel("p (Pa)")
-    ax.set_ylabel(f"y above the bed (m), x = {s['x_m']:.3f} m")
-    ax.grid(alpha=0.3)
-    ax.legend(fontsize=7)
-    ax.set_title("pressure in the inflow region, time-averaged (Fig. A4)", fontsize=9)
-    fig.tight_layout()
-    _save(fig, a.out)
+        curves.append((table["p_Pa"], table["y_m"],
+                       f"{case['case']['name']}, XSPH {xsph:g}: L2 {100 * s['l2_error']:.2f}%, "
+                       f"noise {100 * s['noise']:.2f}%"))
+    figures.save(figures.comparison_figure(
+        reference, curves, "p (Pa)", f"y above the bed (m), x = {s['x_m']:.3f} m",
+        "pressure in the inflow region, time-averaged (Fig. A4)"), a.out)
     print(f"inflow_pressure.py: written {a.out}")
     return 0
 

@@ -3,7 +3,8 @@
 The Python interface: load_case, run, open_run (sphflume.api); the command line:
 `sphflume --help` (sphflume.cli)."""
 
-from .api import Run, load_case, open_run, run
+__version__ = "0.2.0"  # before the imports: the runner's provenance reads it
 
-__version__ = "0.2.0"
+from .api import Run, load_case, open_run, run  # noqa: E402
+
 __all__ = ["Run", "load_case", "open_run", "run", "__version__"]

@@ -6,9 +6,23 @@ Exit codes: 0 finished, 2 bad input, 3 numerical failure, 130 interrupted.
 """
 
 import argparse
+import json
+import os
+import shutil
 import sys
+from pathlib import Path
 
-from .case import CaseError, field_table, load, warnings_for
+import tomli_w
+
+from . import __version__, cli_study
+from .api import run
+from .case import CaseError, field_table, load, shipped, warnings_for
+from .case.preflight import derived, format_rows
+from .io import checkpoint, output
+from .io.checkpoint import CheckpointError
+from .io.run_lock import FolderBusy
+from .post.run_folder import stress_budget, window_profiles
+from .runner import OutputExists, RestartError
 
 
 class _Parser(argparse.ArgumentParser):
@@ -21,9 +35,6 @@ class _Parser(argparse.ArgumentParser):
 def _extend(d, t_end):
     """Set run.t_end of the run in folder d to t_end (validated, later than its
     checkpoint); returns an error message or None."""
-    import tomli_w
-
-    from .io import checkpoint, output
     try:
         case = load(str(d / "case.toml"), [f"run.t_end={t_end!r}"])
     except CaseError as e:
@@ -40,12 +51,12 @@ def _extend(d, t_end):
 
 
 def _parser():
-    from . import __version__
     ap = _Parser(prog="sphflume", description="ISPH numerical flume (Tan et al. 2015)")
     ap.add_argument("--version", action="version", version=f"sphflume {__version__}")
     sub = ap.add_subparsers(dest="cmd", required=True)
-    r = sub.add_parser("run", help="run a case file")
-    r.add_argument("case", help="case TOML file, e.g. cases/laminar-d010.toml")
+    r = sub.add_parser("run", help="run a case (a file, or a shipped case by name)")
+    r.add_argument("case", help="case TOML file, or the name of a shipped case "
+                   "(`sphflume cases`), e.g. laminar-d010")
     r.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
                    help="override a field, e.g. --set flow.depth=0.15 (repeatable)")
     r.add_argument("--out", default=None, help="output folder (default results/<case name>)")
@@ -64,10 +75,16 @@ def _parser():
     c = sub.add_parser("check", help="validate a case, print it fully resolved and what it "
                        "implies (velocities, Reynolds and Froude numbers, particles, steps, "
                        "an estimated wall time)")
-    c.add_argument("case", help="case TOML file, e.g. cases/laminar-d010.toml")
+    c.add_argument("case", help="case TOML file, or the name of a shipped case, e.g. tutorial")
     c.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
                    help="override a field, e.g. --set flow.depth=0.15 (repeatable)")
     sub.add_parser("fields", help="print the table of every case field")
+    cs = sub.add_parser("cases", help="list the shipped cases (one line each); "
+                        "`sphflume cases copy NAME [DEST]` writes one to edit")
+    cs.add_argument("action", nargs="?", choices=["copy"], help="copy a case file out")
+    cs.add_argument("name", nargs="?", help="the shipped case to copy")
+    cs.add_argument("dest", nargs="?", default=None,
+                    help="file or folder to write (default ./NAME.toml)")
     wn = sub.add_parser("windows", help="a run's section profile averaged over time windows "
                         "(from its snapshots), against the references: is it steady?")
     wn.add_argument("dir", help="the run's output folder")
@@ -81,13 +98,47 @@ def _parser():
     bu.add_argument("--reach", type=float, default=0.5, metavar="METRES",
                     help="length upstream of the section the particles are taken from "
                     "(default 0.5)")
-    from .cli_study import add_parsers
-    add_parsers(sub)
+    cli_study.add_parsers(sub)
     return ap
 
 
 def main(argv=None):
+    try:
+        return _main(argv)
+    except BrokenPipeError:  # `sphflume check ... | head`: the reader left, no traceback
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        return 0
+
+
+def _cases(args):
+    """`cases`: one line a shipped case; `cases copy NAME [DEST]`: the file to edit."""
+    if args.action is None:
+        names = shipped.names()
+        w = max(len(n) for n in names)
+        for n in names:
+            print(f"{n:<{w}}  {shipped.description(n)}")
+        return 0
+    src = shipped.path(args.name) if args.name else None
+    if src is None:
+        print(f"sphflume: bad input: cases copy {args.name!r}: no shipped case of that name; "
+              f"allowed: {', '.join(shipped.names())}", file=sys.stderr)
+        return 2
+    dest = Path(args.dest or f"{args.name}.toml")
+    if dest.is_dir():
+        dest = dest / src.name
+    if dest.exists():
+        print(f"sphflume: bad input: cases copy: {dest} exists; give another DEST",
+              file=sys.stderr)
+        return 2
+    shutil.copyfile(src, dest)
+    print(f"sphflume: written {dest} (run it with `sphflume run {dest}`)")
+    return 0
+
+
+def _main(argv):
     args = _parser().parse_args(argv)
+    if args.cmd == "cases":
+        return _cases(args)
     if args.cmd == "fields":
         print(field_table())
         return 0
@@ -96,7 +147,6 @@ def main(argv=None):
     if args.cmd == "budget":
         return _budget(args.dir, args.t0, args.reach)
     if args.cmd in ("study", "report"):
-        from . import cli_study
         return getattr(cli_study, args.cmd)(args)
     if args.cmd == "resume":
         done = _prepare_resume(args)
@@ -125,9 +175,7 @@ def _rounded(v):
 
 def _check(case):
     """`check`: the resolved case, what it implies, and its warnings."""
-    import tomli_w
 
-    from .case.preflight import derived, format_rows
     print(tomli_w.dumps(_rounded(case.to_dict())))
     print("# what the case implies")
     print("\n".join("# " + line for line in format_rows(derived(case)).splitlines()))
@@ -139,9 +187,7 @@ def _check(case):
 def _prepare_resume(args):
     """Turn `resume DIR` into a run of DIR/case.toml into DIR; returns an exit code when
     there is nothing to run (bad folder, bad --t-end, a finished run), else None."""
-    from pathlib import Path
     d = Path(args.dir)
-    from .io import checkpoint
     ckpts = [d / n for n in (checkpoint.NAME, checkpoint.PREVIOUS)]
     if not any(c.is_file() for c in ckpts) or not (d / "case.toml").is_file():
         print(f"sphflume: bad input: resume = {args.dir!r}: not a run folder with a "
@@ -154,7 +200,6 @@ def _prepare_resume(args):
             return 2
     else:
         try:
-            import json
             if json.loads((d / "summary.json").read_text()).get("status") == "finished":
                 print(f"sphflume: {d}/ holds a finished run; nothing to resume (pass "
                       "--t-end to run it on)")
@@ -169,12 +214,7 @@ def _prepare_resume(args):
 def _run(case, args):
     """`run` and `resume`: the run (through the Python interface), its end message and
     its exit code."""
-    from .api import run
-    from .io.checkpoint import CheckpointError
-    from .io.run_lock import FolderBusy
-    from .runner import OutputExists, RestartError
     if args.restart_from is not None:
-        from pathlib import Path
         if not Path(args.restart_from).is_file():
             print(f"sphflume: bad input: --restart-from = {args.restart_from!r}: no such file",
                   file=sys.stderr)
@@ -182,7 +222,12 @@ def _run(case, args):
     try:
         summary = run(case, args.out, quiet=args.quiet, resume=args.cmd == "resume",
                       force=args.force, restart_from=args.restart_from).summary
-    except (OutputExists, RestartError, CheckpointError) as e:
+    except OutputExists as e:
+        print(f"sphflume: bad input: {e.folder}/ holds the results of another run: choose "
+              f"another --out, continue it with `sphflume resume {e.folder}`, or pass --force "
+              "to replace it", file=sys.stderr)
+        return 2
+    except (RestartError, CheckpointError) as e:
         print(f"sphflume: bad input: {e}", file=sys.stderr)
         return 2
     except FolderBusy as e:
@@ -198,7 +243,6 @@ def _run(case, args):
 
 def _report(summary):
     """The end message: where the results are, and the profile's error."""
-    from pathlib import Path
     out = summary["output_dir"]
     # the files this run wrote, complete (summary.json's own list), that are still there
     written = ", ".join(n for n in summary.get("files_written", []) if (Path(out) / n).exists())
@@ -222,7 +266,6 @@ def _report(summary):
 
 def _run_folder(cmd, run_dir):
     """The run folder, or None after a one-line error."""
-    from pathlib import Path
     d = Path(run_dir)
     if not (d / "case.toml").is_file() or not (d / "snapshots").is_dir():
         print(f"sphflume: bad input: {cmd} = {run_dir!r}: not a run folder (needs case.toml "
@@ -235,7 +278,6 @@ def _budget(run_dir, t0, reach):
     d = _run_folder("budget", run_dir)
     if d is None:
         return 2
-    from .post.run_folder import stress_budget
     try:
         b, meta = stress_budget(d, t0, reach)
     except (CaseError, ValueError) as e:
@@ -259,7 +301,6 @@ def _windows(run_dir, window):
     d = _run_folder("windows", run_dir)
     if d is None:
         return 2
-    from .post.run_folder import window_profiles
     try:
         rows = window_profiles(d, window)
     except (CaseError, ValueError) as e:

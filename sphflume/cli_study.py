@@ -8,6 +8,12 @@ import os
 import sys
 from pathlib import Path
 
+from .case import CaseError
+from .report.render import write_report
+from .study import StudyError
+from .study.engine import dask_missing
+from .study.make import make_study
+
 
 def add_parsers(sub):
     st = sub.add_parser("study", help="a set of runs on Dask: a convergence series or a sweep")
@@ -78,9 +84,10 @@ def _plan(args):
 
 
 def study(args):
-    from .case import CaseError
-    from .study import StudyError
-    from .study.make import make_study
+    missing = dask_missing()
+    if missing:
+        print(f"sphflume: {missing}", file=sys.stderr)
+        return 2
     if args.threads_per_run < 1:
         print(f"sphflume: bad input: --threads-per-run = {args.threads_per_run}: allowed 1 or more",
               file=sys.stderr)
@@ -116,8 +123,6 @@ def study(args):
 
 
 def report(args):
-    from .case import CaseError
-    from .report.render import write_report
     for f in args.folders:
         d = Path(f)
         if not ((d / "study.json").is_file() or (d / "case.toml").is_file()):

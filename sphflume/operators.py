@@ -8,7 +8,16 @@ import numpy as np
 from numba import njit, prange
 
 from .kernel import w
-from .particles import DUMMY, FLUID, INFLOW_DUMMY, INFLOW_WALL, INLET, MIRROR, OUTFLOW, WALL
+from .particles import (
+    DUMMY,
+    FLUID,
+    INFLOW_DUMMY,
+    INFLOW_WALL,
+    INLET,
+    MIRROR,
+    OUTFLOW,
+    WALL,
+)
 
 ETA2 = 0.01  # eta^2 / h^2 in eqs. (18)-(19): keeps r -> 0 finite
 

@@ -8,8 +8,10 @@ import threading
 import time
 from pathlib import Path
 
+import numba
 import numpy as np
 import tomli_w
+from threadpoolctl import threadpool_limits
 
 from . import __version__
 from .case import warnings_for
@@ -25,20 +27,23 @@ from .simulation import Simulation
 
 
 def _threads(n):
-    from threadpoolctl import threadpool_limits
     threadpool_limits(1)  # BLAS threads would fight numba's for the same cores
     if n:
-        import numba
         numba.set_num_threads(min(n, numba.config.NUMBA_NUM_THREADS))
 
 
 def _threads_in_use():
-    import numba
     return numba.get_num_threads()
 
 
 class OutputExists(RuntimeError):
-    """The output folder holds another run."""
+    """The output folder holds another run (the message speaks the Python interface's
+    words; the command line says its own)."""
+
+    def __init__(self, folder):
+        self.folder = folder
+        super().__init__(f"{folder}/ holds the results of another run: pass another out=, "
+                         "resume=True to continue it, or force=True to replace it")
 
 
 class RestartError(ValueError):
@@ -58,9 +63,7 @@ def prepare_folder(case, out, resume, force):
     if not resume:
         if any((out / n).exists() for n in ("summary.json", checkpoint.NAME, checkpoint.PREVIOUS)):
             if not force:
-                raise OutputExists(f"{out}/ holds the results of another run: choose another "
-                                   f"--out, continue it with `sphflume resume {out}`, or pass "
-                                   "--force to replace it")
+                raise OutputExists(out)
             for sub in ("vtu", "snapshots", "sections"):
                 for f in (out / sub).glob("*"):
                     f.unlink()

@@ -4,7 +4,7 @@ the case, and the one interface each kind answers."""
 import dataclasses
 
 from sphflume import boundaries
-from sphflume.boundaries import Bed, Inflow, Outflow
+from sphflume.boundaries import Bed, Inflow
 from sphflume.case.fields import Bed as BedFields
 from sphflume.case.fields import Inflow as InflowFields
 

@@ -5,7 +5,7 @@ new kind is one class and one line here."""
 
 from .bed import Bed, FixedWallBed
 from .end_wall import EndWall
-from .inflow import InletBuffer, Inflow, MeltingPiston
+from .inflow import Inflow, InletBuffer, MeltingPiston
 from .mirror import MirrorBed
 from .outflow import ExtrapolatedOutflow, FrozenOutflow, Outflow, RadiatingOutflow
 

@@ -2,7 +2,6 @@
 boundary closes the bed at x = 0 and x = L). An end wall feeds and drains nothing;
 fluid behind it has leaked through."""
 
-import numpy as np
 
 from .inflow import Inflow
 from .outflow import Outflow

@@ -7,8 +7,21 @@ from dataclasses import dataclass
 import numpy as np
 
 from .. import hydraulics
-from .fields import (SECTIONS, Bed, CaseInfo, Flow, Fluid, Flume, Inflow, Numerics, Outflow,
-                     Output, Pressure, Run, Turbulence)
+from .fields import (
+    SECTIONS,
+    Bed,
+    CaseInfo,
+    Flow,
+    Fluid,
+    Flume,
+    Inflow,
+    Numerics,
+    Outflow,
+    Output,
+    Pressure,
+    Run,
+    Turbulence,
+)
 
 
 @dataclass(frozen=True)

@@ -4,14 +4,17 @@ the remarks about a valid case."""
 import dataclasses
 import math
 import tomllib
-from pathlib import Path
 
 import numpy as np
+import pandas as pd
+import tomli_w
 
 from ..flume import FLUMES
 from ..hydraulics import log_law_mean
+from . import shipped
 from .fields import SECTIONS
 from .model import Case
+from .preflight import regime_warnings
 
 
 class CaseError(ValueError):
@@ -233,7 +236,6 @@ def _bed_polyline(c, length):
 
 def _within_limits(section, name, value, what):
     """A derived value checked against the limits of its field, named as derived."""
-    from .fields import SECTIONS
     f = next(f for f in dataclasses.fields(SECTIONS[section]) if f.name == name)
     try:
         _check(section, f, value)
@@ -298,7 +300,6 @@ def override_strings(overrides):
     {"flow": {"depth": 0.15}} (values written as TOML), or the strings as given."""
     if not isinstance(overrides, dict):
         return list(overrides or ())
-    import tomli_w
     out = []
     for key, value in overrides.items():
         if isinstance(value, dict):
@@ -310,10 +311,12 @@ def override_strings(overrides):
 
 
 def load(path, overrides=()):
-    """Read, override ('section.key=value' strings, or a dict) and validate a case file."""
-    p = Path(path)
+    """Read, override ('section.key=value' strings, or a dict) and validate a case file,
+    or a shipped case by name (`sphflume cases`)."""
+    p = shipped.resolve(path)
     if not p.is_file():
-        raise CaseError("case file", str(path), "no such file")
+        raise CaseError("case file", str(path), "no such file, and no shipped case of that "
+                        "name (`sphflume cases` lists them)")
     try:
         data = tomllib.loads(p.read_text())
     except OSError as e:
@@ -337,7 +340,6 @@ MEASURED_COLUMNS = ("x_m", "elevation_m", "u_m_per_s")
 def measured_profiles(path):
     """The measured velocities of output.reference as a DataFrame, or a CaseError that
     names the file and what is wrong."""
-    import pandas as pd
     try:
         data = pd.read_csv(path)
     except (OSError, ValueError) as e:
@@ -358,7 +360,6 @@ def measured_profiles(path):
 
 def warnings_for(c):
     """Non-fatal remarks about a valid case (printed by the runner)."""
-    from .preflight import regime_warnings
     out = list(c.remarks) + regime_warnings(c)
     # a developed inflow has no development zone
     flowing = FLUMES[c.flume.type].flowing

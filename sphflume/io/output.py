@@ -6,6 +6,7 @@ import os
 import tempfile
 from pathlib import Path
 
+import meshio
 import numpy as np
 
 from ..particles import KIND_NAMES
@@ -53,7 +54,6 @@ def write_json(path, data):
 def write_vtu(path, parts, extra=None):
     """Particles as VTK vertex cells with velocity, pressure, density, kind, id (and
     the extra per-particle fields, e.g. eddy_viscosity); mirror ghosts are left out."""
-    import meshio
     a = parts.physical()
     n = int(a.sum())
     pts = np.zeros((n, 3))

@@ -2,6 +2,7 @@
 the least-squares fit of the power law eq. (21) (the paper's Fig. 7)."""
 
 import numpy as np
+from scipy.optimize import minimize_scalar
 
 from ..hydraulics import power_law_profile
 
@@ -36,7 +37,6 @@ def fit_power_law(y, u, depth):
     """Least-squares fit of eq. (21), u = U_max (y/d)^(1/m), to a computed profile
     (the paper's Fig. 7): m in [1, 50], U_max by power_law_amplitude for each m.
     Returns (m, U_max)."""
-    from scipy.optimize import minimize_scalar
     y, u = np.asarray(y, float), np.asarray(u, float)
     ok = np.isfinite(u) & (y > 0)
     y, u = y[ok], u[ok]

@@ -2,9 +2,10 @@
 
 import numpy as np
 
+from .. import figures
 from ..constants import KAPPA, LOG_B
 from ..hydraulics import hydrostatic, power_law_profile
-from ..io import figures, output
+from ..io import output
 from ..particles import FLUID
 from .profiles import fit_power_law, profile_errors
 from .run_folder import stress_budget
@@ -40,8 +41,14 @@ def summarise(case, sim, sampler, out, wall, particle_steps):
             s.update(_tank_section(case, sim, sampler, out, *mean))
         elif uniform:
             s.update(_channel_section(case, sim, sampler, out, *mean))
-    figures.plot_particles(out / "particles.png", P, f"{case.case.name}, t = {sim.t:.2f} s",
-                           case.output.plot_field, case.output.section, sim.geometry.depth)
+    if "profile_l2_error" in s and s.get("sections"):
+        # the main section has one error: its profile's (profile.csv), not a second one
+        # from the sections' own sampling of the same x
+        s["sections"][0]["l2_error"] = s["profile_l2_error"]
+    figures.save(figures.particles_figure(P, f"{case.case.name}, t = {sim.t:.2f} s",
+                                          case.output.plot_field, case.output.section,
+                                          sim.geometry.depth, sim.geometry.poly),
+                 out / "particles.png", dpi=110)
     return s
 
 
@@ -76,8 +83,9 @@ def _channel_section(case, sim, sampler, out, uv, pm):
                  f"eq. (21) fitted, m = {m:.2f}": u_fit}
         title += f", m = {m:.2f}"
     output.write_profile_csv(out / "profile.csv", y, u, u_ref, extra)
-    figures.plot_profile(out / "profile.png", y, u, u_ref, title, plots,
-                         "eq. (21), m = 6" if case.turbulent else "eq. (20)", depth)
+    figures.save(figures.profile_figure(y, u, u_ref, title, plots,
+                                        "eq. (21), m = 6" if case.turbulent else "eq. (20)",
+                                        depth), out / "profile.png")
     if case.flume.slope > 0:
         try:  # the averaging window's snapshots, as `sphflume budget` reads them
             meta = stress_budget(out, case=case, geometry=sim.geometry)[1]
@@ -107,10 +115,10 @@ def _tank_section(case, sim, sampler, out, uv, pm):
              speed_rms_over_sqrt_gH=round(float(np.sqrt((speed ** 2).mean()) / np.sqrt(g * depth)), 5))
     output.write_profile_csv(out / "profile.csv", y, u, np.zeros_like(u),
                              {"p": pm, "p_ref": p_ref})
-    figures.plot_profile(out / "profile.png", y, pm, p_ref,
-                         f"{case.case.name}: pressure at x = {case.output.section:.2f} m, "
-                         f"averaged over t = {sampler.t_start:.3g}-{sim.t:.3g} s, L2 = {l2:.4f}",
-                         ref_label="hydrostatic", depth=depth, xlabel="p (Pa)")
+    figures.save(figures.profile_figure(
+        y, pm, p_ref, f"{case.case.name}: pressure at x = {case.output.section:.2f} m, "
+        f"averaged over t = {sampler.t_start:.3g}-{sim.t:.3g} s, L2 = {l2:.4f}",
+        ref_label="hydrostatic", depth=depth, xlabel="p (Pa)"), out / "profile.png")
     return s
 
 
@@ -130,22 +138,33 @@ def _averages(case, sim, averages, out, uniform):
         output.write_csv(out / "profile.csv", cols)
         s.update(profile_section_x_m=case.output.section, profile_samples=profiles[0][1]["samples"])
     window = f"averaged over t = {case.run.t_end - case.output.average_window:.3g}-{sim.t:.3g} s"
-    figures.plot_sections(out / "sections.png", profiles, f"{case.case.name}: sections, {window}")
+    figures.save(figures.sections_figure([section_curves(c, m) for c, m in profiles],
+                                         f"{case.case.name}: sections, {window}"),
+                 out / "sections.png")
     sep = separation(case, averages)
     s["recirculation"] = sep
     m = averages.grid.mean()
     shape = (averages.grid_y.size, averages.grid_x.size)
     u, v = m["u"].reshape(shape), m["v"].reshape(shape)
-    output.write_npz_arrays(out / "flow_field.npz", x=averages.grid_x, y=averages.grid_y, u=u, v=v,
-                            p=m["p"].reshape(shape), bed_x=geo.poly[:, 0], bed_y=geo.poly[:, 1])
-    figures.plot_flow_field(out / "flow_field.png", averages.grid_x, averages.grid_y, u, v, geo.poly,
-                            case.flume.length, f"{case.case.name}: velocity, {window}", sep)
+    field = dict(x=averages.grid_x, y=averages.grid_y, u=u, v=v, p=m["p"].reshape(shape),
+                 bed_x=geo.poly[:, 0], bed_y=geo.poly[:, 1],
+                 eta=averages.level.at(averages.grid_x, averages.water_level()))
+    output.write_npz_arrays(out / "flow_field.npz", **field)
+    figures.save(figures.flow_field_figure(field, f"{case.case.name}: velocity, {window}", sep),
+                 out / "flow_field.png")
     inflow, table = inflow_pressure(case, averages)
     if inflow is not None:
         s["inflow_pressure"] = inflow
         output.write_csv(out / "inflow_pressure.csv", table)
-        figures.plot_profile(out / "inflow_pressure.png", table["y"], table["p"], table["p_ref"],
-                             f"{case.case.name}: pressure at x = {inflow['x_m']:.3f} m (inflow "
-                             f"region), {window}, L2 = {inflow['l2_error']:.4f}",
-                             ref_label="hydrostatic", depth=inflow["depth_m"], xlabel="p (Pa)")
+        figures.save(figures.profile_figure(
+            table["y"], table["p"], table["p_ref"], f"{case.case.name}: pressure at x = "
+            f"{inflow['x_m']:.3f} m (inflow region), {window}, L2 = {inflow['l2_error']:.4f}",
+            ref_label="hydrostatic", depth=inflow["depth_m"], xlabel="p (Pa)",
+            xerr=table["p_std"]), out / "inflow_pressure.png")
     return s
+
+
+def section_curves(cols, meta):
+    """A section for figures.sections_figure: its table's columns under their CSV names
+    (u_m_per_s, ...) and its numbers."""
+    return {**{output.header(k): np.asarray(v) for k, v in cols.items()}, **meta}

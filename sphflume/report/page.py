@@ -8,8 +8,12 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
+import pandas as pd
 
-from . import figures, paper
+from .. import figures
+from ..case import CaseError, load, shipped
+from ..case.compare import differences
+from . import paper
 
 
 @dataclass(frozen=True)
@@ -20,6 +24,33 @@ class Num:
 
     def text(self):
         return fmt(self.value)
+
+
+@dataclass(frozen=True)
+class Heading:
+    text: str
+    anchor: str
+
+
+@dataclass(frozen=True)
+class Paragraph:
+    text: str
+
+
+@dataclass(frozen=True)
+class Table:
+    header: tuple
+    rows: list  # each a tuple of cells: str or Num
+
+
+@dataclass(frozen=True)
+class Figure:
+    """A figure of the page: its file name, the PNG (bytes) and its caption. A block
+    list under construction holds the matplotlib Figure in `image`; blocks_for()
+    turns it into PNG bytes."""
+    name: str
+    image: object
+    caption: str
 
 
 def slug(folder):
@@ -81,14 +112,13 @@ def _meta_rows(src, items):
 
 def run_blocks(folder):
     """The blocks of one run folder."""
-    from ..case import load
     d = Path(folder)
     case = load(d / "case.toml")
     s = Source(folder, "summary.json")
     name = case.case.name
-    blocks = [("h2", f"Run {name} ({d})", f"run-{slug(d)}"),
-              ("p", (case.case.description or "") + ". " + _against_shipped(case))]
-    blocks.append(("table", ("run", "value"), _meta_rows(s, [
+    blocks = [Heading(f"Run {name} ({d})", f"run-{slug(d)}"),
+              Paragraph((case.case.description or "") + ". " + _against_shipped(case))]
+    blocks.append(Table(("run", "value"), _meta_rows(s, [
         ("status", "status"), ("simulated time (s)", "t_end_s"), ("steps", "steps"),
         ("particles", "particles_total"), ("wall time (s)", "wall_time_s"),
         ("particle-steps per second", "particle_steps_per_s"),
@@ -96,8 +126,8 @@ def run_blocks(folder):
         ("CPU", "provenance.cpu"), ("cores", "provenance.cores"),
         ("threads", "provenance.threads"), ("made (UTC)", "provenance.date")])))
     if "provenance" not in s.data:
-        blocks.append(("p", "This run's summary records no commit or machine (made before "
-                       "sphflume recorded them)."))
+        blocks.append(Paragraph("This run's summary records no commit or machine (made "
+                                "before sphflume recorded them)."))
     said_m = paper.fitted_m(case) if case.turbulent else None
     results = _rows(s, [
         ("relative L2 error against eq. (20)" if not case.turbulent else
@@ -117,7 +147,7 @@ def run_blocks(folder):
         ("particles lost", "particles_lost", None)])
     if case.flume.bed and s.data.get("recirculation", 0) is None:
         results.append(("recirculation", "none found", paper.TRENCH))
-    blocks.append(("table", ("result", "this run", "Tan et al. (2015)"), results))
+    blocks.append(Table(("result", "this run", "Tan et al. (2015)"), results))
     blocks += _run_figures(d, case, s)
     return blocks
 
@@ -125,54 +155,76 @@ def run_blocks(folder):
 def _against_shipped(case):
     """How the run's case stands to the shipped case file of its name: the command that
     makes it again, with the fewest --set (fields that follow from others left out)."""
-    from ..case import CaseError, load
-    from ..study.folders import differences
-    shipped = Path(__file__).resolve().parents[2] / "cases" / f"{case.case.name}.toml"
-    if not shipped.is_file():
+    name = case.case.name
+    source = shipped.path(name)
+    if source is None:
         return "Not a shipped case."
     try:
-        sets = {k: v for k, _, v in differences(load(shipped), case)}
+        sets = {k: v for k, _, v in differences(load(source), case)}
         for key in list(sets):
             fewer = {k: v for k, v in sets.items() if k != key}
             try:
-                if not differences(load(shipped, fewer), case):
+                if not differences(load(source, fewer), case):
                     sets = fewer
             except CaseError:
                 pass
     except CaseError:
         return "Not a shipped case."
     line = " ".join(f"--set {k}={fmt(v)}" for k, v in sets.items())
-    return f"Made again by `sphflume run cases/{shipped.name}{' ' + line if line else ''}`."
+    return f"Made again by `sphflume run {name}{' ' + line if line else ''}`."
 
 
 def _run_figures(d, case, s):
-    import pandas as pd
+    """The run's figures, drawn from its files by the functions that drew them for the
+    run (sphflume.figures)."""
     out, name = [], case.case.name
     if (d / "flow_field.npz").is_file():
         with np.load(d / "flow_field.npz") as z:
             field = {k: z[k] for k in z.files}
-        out.append(("figure", f"{slug(d)}-flow-field", figures.velocity_field(
-            field, f"{name}: time-averaged u and velocity vectors"),
-            "Figs. 2, 3, 5: velocity contours and vectors of the time-averaged flow"))
+        out.append(Figure(f"{slug(d)}-flow-field", figures.flow_field_figure(
+            field, f"{name}: time-averaged velocity", s.data.get("recirculation")),
+            "Figs. 2, 3, 5: the time-averaged velocity, vectors and streamlines"))
     profile = pd.read_csv(d / "profile.csv") if (d / "profile.csv").is_file() else {}
     if "u_ref_m_per_s" in profile:  # a uniform bed upstream (else the sections show it)
         law = "eq. (21), m = 6" if case.turbulent else "eq. (20)"
-        fig = figures.section_profile(profile, f"{name}: x = "
-                                      f"{s.data.get('profile_section_x_m', 0):.2f} m", law,
-                                      s.data.get("fitted_m"))
+        extra = {}
+        if "u_power_fit_m_per_s" in profile:
+            extra[f"eq. (21), fitted m = {s.data.get('fitted_m', 0):.2f}"] = \
+                profile["u_power_fit_m_per_s"]
+        if "u_log_law_m_per_s" in profile:
+            extra["log law"] = profile["u_log_law_m_per_s"]
+        fig = figures.profile_figure(
+            profile["y_m"], profile["u_m_per_s"], profile["u_ref_m_per_s"],
+            f"{name}: x = {s.data.get('profile_section_x_m', 0):.2f} m", extra, law)
         which = "Figs. 6, 7, A1" if case.turbulent else "Fig. 4"
-        out.append(("figure", f"{slug(d)}-profile", fig,
-                    f"{which}: time-averaged velocity profile at the section against {law}"))
-    tables = sorted(((float(p.stem[2:]), pd.read_csv(p)) for p in (d / "sections").glob("x_*.csv")),
-                    key=lambda t: t[0]) if (d / "sections").is_dir() else []
-    if tables:
-        out.append(("figure", f"{slug(d)}-sections", figures.sections(tables, f"{name}: sections"),
-                    "Fig. A3: time-averaged u at the sections over the changed bed"
-                    if case.flume.bed else "time-averaged u at the measured sections"))
+        out.append(Figure(f"{slug(d)}-profile", fig,
+                          f"{which}: time-averaged velocity profile at the section against {law}"))
+    sections = _section_curves(d, s)
+    if sections:
+        out.append(Figure(f"{slug(d)}-sections", figures.sections_figure(
+            sections, f"{name}: sections"),
+            "Fig. A3: time-averaged u at the sections over the changed bed"
+            if case.flume.bed else "time-averaged u at the measured sections"))
     if (d / "inflow_pressure.csv").is_file():
-        out.append(("figure", f"{slug(d)}-inflow-pressure", figures.inflow_pressure(
-            pd.read_csv(d / "inflow_pressure.csv"), f"{name}: inflow pressure"),
+        t = pd.read_csv(d / "inflow_pressure.csv")
+        out.append(Figure(f"{slug(d)}-inflow-pressure", figures.profile_figure(
+            t["y_m"], t["p_Pa"], t["p_ref_Pa"], f"{name}: inflow pressure",
+            ref_label="hydrostatic", xlabel="p (Pa)", xerr=t["p_std_Pa"]),
             "Fig. A4: pressure on the inflow line against hydrostatic"))
+    return out
+
+
+def _section_curves(d, s):
+    """The sections of a run folder (sections/x_*.csv), each with its numbers from
+    summary.json, as figures.sections_figure takes them."""
+    meta = {round(m["x_m"], 3): m for m in s.data.get("sections", [])}
+    out = []
+    for p in sorted((d / "sections").glob("x_*.csv")) if (d / "sections").is_dir() else []:
+        t = pd.read_csv(p)
+        x = float(p.stem[2:])
+        numbers = dict(x_m=x, bed_m=float(t["bed_m"].iloc[0]), depth_m=float(t["depth_m"].iloc[0]))
+        numbers.update({k: v for k, v in meta.get(round(x, 3), {}).items() if k == "reference"})
+        out.append({**{c: t[c].to_numpy() for c in t.columns}, **numbers})
     return out
 
 
@@ -187,9 +239,9 @@ def study_blocks(folder):
                     f"{i.get('scheduler')}, {i.get('threads_per_run')} thread(s) a run, in "
                     f"{i.get('wall_time_s', 0):.0f} s"
                     for i in made)
-    blocks = [("h2", f"Study {d.name} ({st.data.get('kind')})", f"study-{slug(d)}"),
-              ("p", f"Case {st.data.get('plan', {}).get('case')}, {len(runs)} runs: "
-                    f"{how or 'none made by the study'}.")]
+    blocks = [Heading(f"Study {d.name} ({st.data.get('kind')})", f"study-{slug(d)}"),
+              Paragraph(f"Case {st.data.get('plan', {}).get('case')}, {len(runs)} runs: "
+                        f"{how or 'none made by the study'}.")]
     rows = []
     for i, r in enumerate(runs):
         for label, key in (("status", "status"), ("wall time (s)", "wall_time_s"),
@@ -199,7 +251,7 @@ def study_blocks(folder):
                 rows.append((f"{r['name']}: {label}", n))
     rows += _meta_rows(st, [("study wall time (s)", "wall_time_s"),
                             ("sum of the runs' wall times (s)", "runs_wall_time_s")])
-    blocks.append(("table", ("study", "value"), rows))
+    blocks.append(Table(("study", "value"), rows))
     conv_path = d / "convergence.json"
     if conv_path.is_file():
         blocks += _convergence_blocks(d, Source(folder, "convergence.json"))
@@ -222,18 +274,18 @@ def _convergence_blocks(d, cv):
         if n is not None:
             rows.append((f"{r['name']}: L2 against the Richardson profile", n, ""))
     sym = "Figs. 8 and 10" if c["parameter"].endswith("dx") else "Fig. 9"
-    return [("table", ("convergence", "this study", "Tan et al. (2015)"), rows),
-            ("figure", f"{slug(d)}-convergence", figures.convergence_figure(c),
-             f"{sym}: profiles of the series on {c['points']} points over the depth, their "
-             "differences, and the near-bed region")]
+    return [Table(("convergence", "this study", "Tan et al. (2015)"), rows),
+            Figure(f"{slug(d)}-convergence", figures.convergence_figure(c),
+                   f"{sym}: profiles of the series on {c['points']} points over the depth, "
+                   "their differences, and the near-bed region")]
 
 
 def blocks_for(folders):
-    """The report's blocks for run and study folders, in the order given (a figure's
-    third item is its PNG)."""
+    """The report's blocks for run and study folders, in the order given (a Figure's
+    image is its PNG)."""
     out = []
     for f in folders:  # figures become PNG bytes folder by folder (few open at once)
         blocks = study_blocks(f) if (Path(f) / "study.json").is_file() else run_blocks(f)
-        out += [(b[0], b[1], figures.png_bytes(b[2]), b[3]) if b[0] == "figure" else b
-                for b in blocks]
+        out += [Figure(b.name, figures.png_bytes(b.image), b.caption)
+                if isinstance(b, Figure) else b for b in blocks]
     return out

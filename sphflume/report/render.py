@@ -7,8 +7,10 @@ import os
 from datetime import datetime, timezone
 from pathlib import Path
 
+from .. import __version__
 from ..io import output
-from .page import Num, blocks_for
+from ..io.provenance import commit
+from .page import Figure, Heading, Num, Paragraph, Table, blocks_for
 
 STYLE = """body{font-family:sans-serif;max-width:70em;margin:1em auto;padding:0 1em;color:#222}
 table{border-collapse:collapse;margin:0.5em 0}td,th{border:1px solid #ccc;padding:2px 8px;
@@ -26,21 +28,22 @@ def to_html(blocks, title, byline):
     parts = [f"<!doctype html><html><head><meta charset=\"utf-8\"><title>{H.escape(title)}"
              f"</title><style>{STYLE}</style></head><body><h1>{H.escape(title)}</h1>",
              f"<p>{H.escape(byline)}</p><ul>"]
-    parts += [f'<li><a href="#{b[2]}">{H.escape(b[1])}</a></li>' for b in blocks if b[0] == "h2"]
+    parts += [f'<li><a href="#{b.anchor}">{H.escape(b.text)}</a></li>' for b in blocks
+              if isinstance(b, Heading)]
     parts.append("</ul>")
     for b in blocks:
-        if b[0] == "h2":
-            parts.append(f'<h2 id="{b[2]}">{H.escape(b[1])}</h2>')
-        elif b[0] == "p" and b[1]:
-            parts.append(f"<p>{H.escape(b[1])}</p>")
-        elif b[0] == "table":
-            head = "".join(f"<th>{H.escape(h)}</th>" for h in b[1])
-            rows = "".join("<tr>" + "".join(_cell_html(c) for c in r) + "</tr>" for r in b[2])
+        if isinstance(b, Heading):
+            parts.append(f'<h2 id="{b.anchor}">{H.escape(b.text)}</h2>')
+        elif isinstance(b, Paragraph) and b.text:
+            parts.append(f"<p>{H.escape(b.text)}</p>")
+        elif isinstance(b, Table):
+            head = "".join(f"<th>{H.escape(h)}</th>" for h in b.header)
+            rows = "".join("<tr>" + "".join(_cell_html(c) for c in r) + "</tr>" for r in b.rows)
             parts.append(f"<table><tr>{head}</tr>{rows}</table>")
-        elif b[0] == "figure":
-            data = base64.b64encode(b[2]).decode()
-            parts.append(f'<figure id="fig-{H.escape(b[1])}"><img alt="{H.escape(b[3])}" '
-                         f'src="data:image/png;base64,{data}"><figcaption>{H.escape(b[3])}'
+        elif isinstance(b, Figure):
+            data = base64.b64encode(b.image).decode()
+            parts.append(f'<figure id="fig-{H.escape(b.name)}"><img alt="{H.escape(b.caption)}" '
+                         f'src="data:image/png;base64,{data}"><figcaption>{H.escape(b.caption)}'
                          "</figcaption></figure>")
     parts.append("</body></html>\n")
     return "\n".join(parts)
@@ -54,26 +57,25 @@ def _cell_md(c):
 def to_markdown(blocks, title, byline, figure_dir, page_dir):
     lines = [f"# {title}", "", byline, ""]
     for b in blocks:
-        if b[0] == "h2":
-            lines += [f"## {b[1]}", ""]
-        elif b[0] == "p" and b[1]:
-            lines += [b[1], ""]
-        elif b[0] == "table" and b[2]:
-            lines += ["| " + " | ".join(b[1]) + " |", "|" + "---|" * len(b[1])]
-            lines += ["| " + " | ".join(_cell_md(c) for c in r) + " |" for r in b[2]]
+        if isinstance(b, Heading):
+            lines += [f"## {b.text}", ""]
+        elif isinstance(b, Paragraph) and b.text:
+            lines += [b.text, ""]
+        elif isinstance(b, Table) and b.rows:
+            lines += ["| " + " | ".join(b.header) + " |", "|" + "---|" * len(b.header)]
+            lines += ["| " + " | ".join(_cell_md(c) for c in r) + " |" for r in b.rows]
             lines.append("")
-        elif b[0] == "figure":
-            path = Path(figure_dir) / f"{b[1]}.png"
-            output.atomic_write(path, lambda p, data=b[2]: Path(p).write_bytes(data), ".png")
-            lines += [f"![{b[3]}]({os.path.relpath(path, page_dir)})", "", f"*{b[3]}*", ""]
+        elif isinstance(b, Figure):
+            path = Path(figure_dir) / f"{b.name}.png"
+            output.atomic_write(path, lambda p, data=b.image: Path(p).write_bytes(data), ".png")
+            lines += [f"![{b.caption}]({os.path.relpath(path, page_dir)})", "", f"*{b.caption}*",
+                      ""]
     return "\n".join(lines) + "\n"
 
 
 def write_report(folders, out_dir, markdown=None, command=None):
     """report.html in out_dir (and the Markdown page `markdown`, its figures in
     figures/ beside it) for the run and study folders; returns the written paths."""
-    from .. import __version__
-    from ..io.provenance import commit
     blocks = blocks_for(folders)
     made = datetime.now(timezone.utc).strftime("%Y-%m-%d %H:%M UTC")
     byline = (f"Made {made} by sphflume {__version__} (commit {commit() or 'unknown'})"

@@ -1,6 +1,9 @@
 """A convergence series' result: the order CR of eqs. (22)-(27) from its runs' section
 profiles, written to convergence.json and drawn as convergence.png (Figs. 8-10)."""
 
+import pandas as pd
+
+from ..figures import convergence_figure, save
 from ..io import output
 from ..post.convergence import study_order
 
@@ -8,9 +11,6 @@ from ..post.convergence import study_order
 def write_convergence(out, runs, plan):
     """convergence.json and convergence.png of the finished series `runs` in `out`;
     returns the record's short form (parameter, values, CR, E)."""
-    import pandas as pd
-
-    from ..report.figures import convergence_figure, save
     key = "numerics.dx" if plan.get("dx") else "numerics.dt"
     profiles = [pd.read_csv(out / r.name / "profile.csv") for r in runs]
     values = [r.fields[key] for r in runs]

@@ -1,7 +1,10 @@
 """The runs of a study as tasks on dask.distributed: a LocalCluster sized to this
 machine's cores by default, or an existing scheduler. Dask does the scheduling, the
 retries and the rescheduling of a dead worker's task; the task itself makes a rerun
-cheap: it skips a finished run and resumes an interrupted one from its checkpoint."""
+cheap: it skips a finished run and resumes an interrupted one from its checkpoint.
+
+Dask is an extra (`pip install 'sphflume[studies]'`): it is imported where a cluster is
+made, on purpose, so that a run and everything else work without it."""
 
 import contextlib
 import logging
@@ -10,21 +13,36 @@ import time
 import warnings
 from pathlib import Path
 
+import tomli_w
+
+from ..api import run
+from ..case.preflight import adaptive_dt_estimate
+from ..io import output
+from ..io.run_lock import FolderBusy
+from .folders import state, summary_of
+
+STUDIES_EXTRA = ("a study runs on Dask, which is not installed: "
+                 "pip install 'sphflume[studies]'")
+
+
+def dask_missing():
+    """None if dask.distributed can be imported, else the one line that says how."""
+    try:
+        import dask.distributed  # noqa: F401 - the extra's presence is the question
+    except ImportError:
+        return STUDIES_EXTRA
+    return None
+
 
 def run_task(case, folder, restart_from=None, wait_s=10.0):
     """One run of a study, in a Dask worker: skipped if finished there, resumed from
     its checkpoint if interrupted (a worker that died), else run; a run that another
     process is making is waited for. Returns its summary."""
-    from ..api import run
-    from ..io.run_lock import FolderBusy
-    from .folders import state, summary_of
     while True:
         st = state(folder, case)
         if st in ("finished", "failed"):
             return summary_of(folder)
         if st == "extend":  # the planned, longer case takes the folder's place
-            import tomli_w
-            from ..io import output
             output.write_text(Path(folder) / "case.toml", tomli_w.dumps(case.to_dict()))
             st = "checkpointed"
         if st != "busy":
@@ -98,13 +116,11 @@ def execute(dask_client, jobs, on_progress, poll_s=2.0):
 def _running(key, folders, held):
     """A task a worker holds whose run says it is running (a worker also holds tasks
     queued behind the one it executes)."""
-    from .folders import summary_of
     return key in held and summary_of(folders[key]).get("status") == "running"
 
 
 def cost(case):
     """Particle-steps of a run, roughly (to start the longest runs first)."""
-    from ..case.preflight import adaptive_dt_estimate
     dt = case.numerics.dt if case.numerics.dt != "auto" else adaptive_dt_estimate(case)
     return case.run.t_end / dt * case.flow.depth / case.numerics.dx ** 2
 

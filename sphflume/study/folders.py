@@ -5,37 +5,18 @@ import json
 from pathlib import Path
 
 from ..case import CaseError, load
+from ..case.compare import differences
 from ..io import checkpoint
 from ..io.run_lock import in_use
 from .plan import StudyError
 
-IGNORED = {("run", "threads")}  # a run setting, not part of what the run computes
 # a run that differs from the planned one only in these, with an earlier end, is run on
 # (the last two are cut to a short run's t_end)
 LONGER = {"run.t_end", "output.average_window", "output.interval"}
 
 
-def _comparable(case):
-    d = case.to_dict()
-    for sec, key in IGNORED:
-        d.get(sec, {}).pop(key, None)
-    return d
-
-
 def _shown(v):
     return f"{v:.12g}" if isinstance(v, float) else repr(v)
-
-
-def differences(a, b):
-    """The fields in which cases a and b differ (run.threads aside): [(key, in a, in b)]."""
-    a, b = _comparable(a), _comparable(b)
-    out = []
-    for sec in sorted(set(a) | set(b)):
-        for key in sorted(set(a.get(sec, {})) | set(b.get(sec, {}))):
-            va, vb = a.get(sec, {}).get(key), b.get(sec, {}).get(key)
-            if va != vb:
-                out.append((f"{sec}.{key}", va, vb))
-    return out
 
 
 def _difference(a, b):

@@ -9,7 +9,9 @@ from datetime import datetime, timezone
 from pathlib import Path
 
 from ..io import output
-from . import engine, plan as planning
+from . import engine
+from . import plan as planning
+from .convergence import write_convergence
 from .folders import state, summary_of
 
 RECORD = "study.json"
@@ -77,7 +79,6 @@ def make_study(plan, out, scheduler=None, threads_per_run=1, workers=None, echo=
                                       if i["runs_made"]), 3)
     record["runs_wall_time_s"] = round(sum(e.get("wall_time_s", 0.0) for e in record["runs"]), 3)
     if plan["kind"] == "convergence" and all(e["status"] == "finished" for e in record["runs"]):
-        from .convergence import write_convergence
         record["convergence"] = write_convergence(out, runs, plan)
     output.write_json(out / RECORD, record)
     return record

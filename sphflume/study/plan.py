@@ -8,6 +8,8 @@ import re
 from dataclasses import dataclass
 from pathlib import Path
 
+import pandas as pd
+
 from ..case import Case, CaseError, load, parse_value
 from ..case.validate import override_strings
 
@@ -91,7 +93,6 @@ def table_runs(case_path, csv_path, base_set=()):
     optional `name` column names the folders and an optional `case` column gives each
     row its own case file (relative to the CSV's folder), so that one table can hold a
     paper's worth of cases."""
-    import pandas as pd
     try:
         table = pd.read_csv(csv_path, dtype=str, keep_default_na=False)
     except (OSError, ValueError) as e:
