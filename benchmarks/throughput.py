@@ -31,12 +31,12 @@ os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 import numba  # noqa: E402
 from threadpoolctl import threadpool_limits  # noqa: E402
 
-from sphflume.pressure import amg_cg  # noqa: E402
 from sphflume import case as C  # noqa: E402
 from sphflume import neighbourhood as neighbourhood_module  # noqa: E402
 from sphflume import projection as projection_module  # noqa: E402
 from sphflume import simulation as sim_module  # noqa: E402
 from sphflume.io import checkpoint  # noqa: E402
+from sphflume.pressure import amg_cg  # noqa: E402
 from sphflume.simulation import Simulation  # noqa: E402
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))

@@ -193,11 +193,11 @@ def water_polygon(x, eta, bx, by, bottom):
 
 def _field_panel(ax, field, x0, x1, arrows, streamlines, recirculation):
     x, y = field["x"], field["y"]
-    u, v = field["u"], field["v"]
+    u, v = np.asarray(field["u"], float), np.asarray(field["v"], float)
     eta = field.get("eta")
-    if eta is not None:
-        u, v = fill_to_surface(y, u, eta), fill_to_surface(y, v, eta)
-    speed = np.hypot(u, v)
+    filled = (fill_to_surface(y, u, eta), fill_to_surface(y, v, eta)) if eta is not None \
+        else (u, v)
+    speed = np.hypot(*filled)
     pc = ax.pcolormesh(x, y, np.ma.masked_invalid(speed), cmap="viridis", shading="nearest")
     bottom = float(y.min()) - 0.05
     if eta is not None and np.isfinite(eta).sum() > 1:
@@ -211,14 +211,20 @@ def _field_panel(ax, field, x0, x1, arrows, streamlines, recirculation):
         try:
             ax.streamplot(x[sel], y, np.ma.masked_invalid(u[:, sel]),
                           np.ma.masked_invalid(v[:, sel]), color="w", linewidth=0.5,
-                          density=1.2, arrowsize=0.6)
+                          density=0.8, arrowstyle="-")
         except ValueError:  # too few wet nodes for streamlines
             pass
+    # vectors only where the grid was wet, each at most 0.8 of the spacing between
+    # vectors long (so that neighbours never merge into a line)
     sx = max(sel.size // arrows[0], 1)
     sy = max(y.size // arrows[1], 1)
     cols = sel[::sx]
-    ax.quiver(x[cols], y[::sy], np.ma.masked_invalid(u[::sy, cols]),
-              np.ma.masked_invalid(v[::sy, cols]), color="k", width=0.002, pivot="mid")
+    us, vs = u[::sy, cols], v[::sy, cols]
+    biggest = float(np.nanmax(np.hypot(us, vs))) if np.isfinite(us).any() else 0.0
+    if biggest > 0:
+        ax.quiver(x[cols], y[::sy], np.ma.masked_invalid(us), np.ma.masked_invalid(vs),
+                  color="k", width=0.0025, pivot="mid", scale_units="width",
+                  scale=biggest * cols.size / 0.8, zorder=4)
     _bed_region(ax, np.clip(field["bed_x"], x[0], x[-1]), field["bed_y"], bottom)
     if recirculation:
         ax.axvspan(recirculation["separation_x_m"], recirculation["reattachment_x_m"],

@@ -38,6 +38,8 @@ class Simulation:
         self.projection = Projection(case, self.ppe, self.momentum.gradient, self.free_surface,
                                      self.bed, self.inflow, self.split)
         self.advection = Advection(case)
+        self.time_step = self.adaptive_step if case.numerics.dt == "auto" else self.fixed_step
+        self.escaped = {"stop": self.stop_at_escape, "count": self.count_escaped}[case.numerics.leak]
         self.n_fluid0 = self.fluid_count()
         self.lost = 0
 
@@ -70,11 +72,14 @@ class Simulation:
         self.check_health()
         return dt
 
-    def time_step(self):
-        """Fixed dt, or the adaptive limit min(CFL, viscous, force, dt_max)."""
+    def fixed_step(self):
+        """numerics.dt in seconds."""
+        return self.case.numerics.dt
+
+    def adaptive_step(self):
+        """numerics.dt = 'auto': the smallest of the CFL, viscous and force limits and
+        numerics.dt_max."""
         num = self.case.numerics
-        if num.dt != "auto":
-            return num.dt
         P = self.parts
         umax = max(max_speed_change(P.vel, None, P.kind, FLUID), self.case.flow.feed_velocity,
                    1e-6)
@@ -142,15 +147,19 @@ class Simulation:
         through = y < geo.bed_height(x) - 0.5 * self.dx
         through |= self.inflow.behind(P) | self.outflow.behind(P)
         leak = fl & ~out & through
-        bad = out | leak
-        if not bad.any():
-            return
-        if self.case.numerics.leak == "stop":
-            if leak.any():
-                self._fatal("leak: fluid crossed the bed or a wall", leak)
-            self._fatal("fluid left the computational domain", out)
-        P.remove(bad)
-        self.lost += int(bad.sum())
+        if (out | leak).any():
+            self.escaped(out, leak)
+
+    def stop_at_escape(self, out, leak):
+        """numerics.leak = 'stop': a fatal health condition."""
+        if leak.any():
+            self._fatal("leak: fluid crossed the bed or a wall", leak)
+        self._fatal("fluid left the computational domain", out)
+
+    def count_escaped(self, out, leak):
+        """numerics.leak = 'count': removed and counted as lost."""
+        self.parts.remove(out | leak)
+        self.lost += int((out | leak).sum())
 
     def check_health(self):
         """Every step: NaN/inf in the state, and the particle accounting (created by the

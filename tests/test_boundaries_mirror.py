@@ -176,7 +176,10 @@ def test_rough_friction_velocity_inverts_the_rough_law(ks):
 def test_wall_function_stress_acts_on_the_bed_length_against_the_flow(theta):
     """tau_w = rho u*^2 over the bed: the weights 2 n . grad(gamma) from the ghosts sum
     (times V) to the bed length; the force is tangential, against the flow."""
-    from sphflume.boundaries.wall_function import log_law_u_star, wall_shear_acceleration
+    from sphflume.boundaries.wall_function import (
+        log_law_u_star,
+        wall_shear_acceleration,
+    )
     pos, poly, t = _fluid_over_line(theta, n=60, rows=8)
     tang = np.array([np.cos(theta), np.sin(theta)])
     n = pos.shape[0]

@@ -10,7 +10,6 @@ from sphflume.particles import FLUID, OUTFLOW
 from sphflume.simulation import Simulation
 
 
-
 def _raise_outlet(sim, dz):
     """Lift the fluid just upstream of x_out by dz (a long wave's crest arriving)."""
     P, out = sim.parts, sim.outflow

@@ -9,7 +9,6 @@ import signal
 import subprocess
 import sys
 import time
-
 from pathlib import Path
 
 import numpy as np
@@ -226,6 +225,7 @@ def test_checkpoint_between_amg_set_ups_resumes_exactly(tmp_path):
 def test_a_checkpoint_of_another_format_is_refused(tmp_path):
     """A checkpoint of another format is named, not misread."""
     import json as js
+
     from sphflume.io import checkpoint
     path = tmp_path / "checkpoint.npz"
     np.savez(path, meta=np.array(js.dumps(dict(format=1, sim={"t": 1.0}))))

@@ -63,6 +63,7 @@ def test_probe_series_is_the_snapshot_it_was_sampled_from(flume):
     snapshot at the probe (to the CSV's 6 digits); water_level.csv carries the feed
     discharge U_feed d through the measured reach to 5% once the flow has settled."""
     import pandas as pd
+
     from sphflume.geometry import build
     from sphflume.post.sampler import ProfileSampler
     s, out, c = flume

@@ -5,8 +5,8 @@ import pytest
 
 from sphflume import case as C
 from sphflume.hydrostatic import SPLITS, HydrostaticSplit, Unsplit
-from sphflume.step_fields import step_fields
 from sphflume.simulation import Simulation
+from sphflume.step_fields import step_fields
 
 
 def _tank(**pressure):

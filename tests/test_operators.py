@@ -7,7 +7,6 @@ from sphflume.particles import FLUID, WALL
 from sphflume.pressure.assembly import DIRICHLET, UNKNOWN, assemble
 
 
-
 def _corrected(c):
     """Particles where the kernel-gradient correction is applied (L is not the identity
     fallback) or the kernel is full."""

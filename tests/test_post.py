@@ -8,7 +8,6 @@ from sphflume import hydraulics
 from sphflume.post import budget, interpolation, profiles
 
 
-
 def test_eq20_profile():
     y = np.array([0.0, 0.05, 0.1, 0.2])
     u = hydraulics.laminar_profile(y, 0.1, 0.2)

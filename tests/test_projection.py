@@ -5,11 +5,11 @@ from types import SimpleNamespace
 import numpy as np
 
 from sphflume import case as C
-from sphflume.step_fields import step_fields
 from sphflume.particles import DUMMY, FLUID
 from sphflume.pressure.assembly import DIRICHLET, EXCLUDED, UNKNOWN
 from sphflume.pressure.source import DivergenceSource, MixedSource
 from sphflume.simulation import Simulation
+from sphflume.step_fields import step_fields
 
 
 def _tank():

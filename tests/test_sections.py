@@ -66,6 +66,7 @@ def test_sections_against_measured_profiles(channel_case, tmp_path):
     elevations (u = elevation measured, u = elevation computed: L2 0; a 10% offset: 0.1);
     a file without the columns is refused naming the field."""
     import pandas as pd
+
     from sphflume import case as C
     z = np.linspace(-0.04, 0.09, 8)
     for scale, l2 in ((1.0, 0.0), (1.1, 0.1)):

@@ -9,9 +9,9 @@ import numpy as np
 import pytest
 
 from sphflume import case as C
-from sphflume.step_fields import step_fields
 from sphflume.particles import FLUID
 from sphflume.simulation import Simulation
+from sphflume.step_fields import step_fields
 
 CASES = Path(__file__).resolve().parents[1] / "cases"
 T = 0.3

@@ -3,9 +3,9 @@
 import numpy as np
 
 from sphflume import case as C
-from sphflume.step_fields import step_fields
 from sphflume.particles import FLUID, WALL
 from sphflume.simulation import Simulation
+from sphflume.step_fields import step_fields
 
 
 def test_still_tank_fields():

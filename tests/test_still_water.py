@@ -1,7 +1,6 @@
 """The still-water tank (cases/still-water.toml at dx = 0.01 m): hydrostatic check."""
 
 import json
-
 from pathlib import Path
 
 import numpy as np

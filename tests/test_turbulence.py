@@ -129,6 +129,7 @@ def test_mixing_length_follows_the_local_depth_over_a_trench():
     column levels are the top row's centre + dx/2 = 0.2 exactly, and the depth each
     particle's mixing length uses is 0.2 - bed(x): 0.2 upstream, 0.35 in the trench."""
     from types import SimpleNamespace
+
     from sphflume.particles import FLUID
     from sphflume.water_level import WaterLevel
     dx = 0.01

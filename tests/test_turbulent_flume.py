@@ -111,6 +111,7 @@ def beds(tmp_path_factory):
     of the wall fed and started) at dx = 0.0125, 1 m, 2 s, on a smooth bed and on a fully
     rough one (k_s = 5 mm, k_s+ = 124): (case, summary, y, u) each."""
     import numpy as np
+
     from sphflume.runner import run
     out = {}
     for ks in (0.0, 0.005):

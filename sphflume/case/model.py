@@ -9,35 +9,35 @@ import numpy as np
 from .. import hydraulics
 from .fields import (
     SECTIONS,
-    Bed,
-    CaseInfo,
-    Flow,
-    Fluid,
-    Flume,
-    Inflow,
-    Numerics,
-    Outflow,
-    Output,
-    Pressure,
-    Run,
-    Turbulence,
+    BedSection,
+    CaseSection,
+    FlowSection,
+    FluidSection,
+    FlumeSection,
+    InflowSection,
+    NumericsSection,
+    OutflowSection,
+    OutputSection,
+    PressureSection,
+    RunSection,
+    TurbulenceSection,
 )
 
 
 @dataclass(frozen=True)
 class Case:
-    case: CaseInfo
-    flume: Flume
-    fluid: Fluid
-    flow: Flow
-    numerics: Numerics
-    pressure: Pressure
-    bed: Bed
-    turbulence: Turbulence
-    inflow: Inflow
-    outflow: Outflow
-    run: Run
-    output: Output
+    case: CaseSection
+    flume: FlumeSection
+    fluid: FluidSection
+    flow: FlowSection
+    numerics: NumericsSection
+    pressure: PressureSection
+    bed: BedSection
+    turbulence: TurbulenceSection
+    inflow: InflowSection
+    outflow: OutflowSection
+    run: RunSection
+    output: OutputSection
     remarks: tuple = ()  # what validation changed, said as warnings (e.g. a clamped interval)
 
     # derived quantities -------------------------------------------------

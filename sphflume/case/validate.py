@@ -4,6 +4,8 @@ the remarks about a valid case."""
 import dataclasses
 import math
 import tomllib
+import types
+import typing
 
 import numpy as np
 import pandas as pd
@@ -12,7 +14,7 @@ import tomli_w
 from ..flume import FLUMES
 from ..hydraulics import log_law_mean
 from . import shipped
-from .fields import SECTIONS
+from .fields import SECTIONS, Points, Positions
 from .model import Case
 from .preflight import regime_warnings
 
@@ -30,63 +32,103 @@ class CaseError(ValueError):
         super().__init__(f"{key} = {text}: {allowed}")
 
 
-def _allowed(f):
+def field_types(cls):
+    """{field name: its annotation} of a section, Literal and unions as declared."""
+    return typing.get_type_hints(cls)
+
+
+def declared_type(section, name):
+    """The annotation of the field section.name (e.g. Literal['dummy', 'mirror'])."""
+    return field_types(SECTIONS[section])[name]
+
+
+def choices_of(hint):
+    """The values a Literal (or a union holding one) allows, else ()."""
+    if typing.get_origin(hint) is typing.Literal:
+        return typing.get_args(hint)
+    return tuple(c for a in typing.get_args(hint) for c in choices_of(a))
+
+
+def _base(hint):
+    """The non-None, non-Literal type of an annotation (float for `float | None`)."""
+    if typing.get_origin(hint) in (types.UnionType, typing.Union):
+        rest = [a for a in typing.get_args(hint)
+                if a is not type(None) and typing.get_origin(a) is not typing.Literal]
+        return rest[0] if rest else None
+    return None if typing.get_origin(hint) is typing.Literal else hint
+
+
+def _range(f):
     md = f.metadata
-    if md["choices"]:
-        return "must be one of " + ", ".join(repr(c) for c in md["choices"])
     parts = []
     if md["lo"] is not None:
         parts.append(("> " if md["lo_open"] else ">= ") + f"{md['lo']:g}")
     if md["hi"] is not None:
         parts.append(f"<= {md['hi']:g}")
     unit = f" {md['unit']}" if md["unit"] and md["unit"] not in ("-", "dx") else ""
-    return "must be " + " and ".join(parts) + unit if parts else ""
+    return " and ".join(parts) + unit if parts else ""
 
 
-def _check(section, f, v):
-    key = f"{section}.{f.name}"
+def _allowed(f, hint):
+    """What a field allows, in words (the error messages and the field table)."""
+    choices, base = choices_of(hint), _base(hint)
+    words = " or ".join(repr(c) for c in choices)
+    if base is None:
+        return "must be one of " + ", ".join(repr(c) for c in choices)
+    if base in (float, int) and choices:
+        return f"must be {words} or a number {_range(f)}".rstrip()
+    if base == Points:
+        return "must be a list of [x, y] points in m"
+    if base == Positions:
+        return "must be a list of x positions in m"
+    return "must be " + _range(f) if _range(f) else ""
+
+
+def _number(key, f, v, want, hint):
+    if want is int:
+        if isinstance(v, bool) or not isinstance(v, int):
+            raise CaseError(key, v, "must be an integer; " + _allowed(f, hint))
+    elif isinstance(v, bool) or not isinstance(v, (int, float)):
+        raise CaseError(key, v, "must be a number; " + _allowed(f, hint))
+    if isinstance(v, float) and not math.isfinite(v):
+        raise CaseError(key, v, "must be finite; " + _allowed(f, hint))
     md = f.metadata
-    kind = md["kind"]
-    default = f.default if f.default is not dataclasses.MISSING else None
-    if kind == "dt":
-        if isinstance(v, str) and v == "auto":
-            return v
-        if isinstance(v, bool) or not isinstance(v, (int, float)) or not (0 < v <= 1.0):
-            raise CaseError(key, v, "must be 'auto' or a time step in seconds, > 0 and <= 1")
-        return float(v)
-    if kind == "xs":
-        if not isinstance(v, list) or any(isinstance(c, bool) or not isinstance(c, (int, float))
-                                          or not math.isfinite(c) for c in v):
-            raise CaseError(key, v, "must be a list of x positions in m")
-        return [float(c) for c in v]
-    if kind == list or isinstance(default, list):
-        if not isinstance(v, list) or any(
-                not isinstance(p, list) or len(p) != 2 or
-                any(isinstance(c, bool) or not isinstance(c, (int, float)) for c in p) for p in v):
-            raise CaseError(key, v, "must be a list of [x, y] points in m")
-        return [[float(a), float(b)] for a, b in v]
-    want = kind or type(default)
-    if want is bool:
+    lo, hi = md["lo"], md["hi"]
+    if lo is not None and (v < lo or (md["lo_open"] and v == lo)) or hi is not None and v > hi:
+        raise CaseError(key, v, _allowed(f, hint))
+    return int(v) if want is int else float(v)
+
+
+def _real(c):
+    return not isinstance(c, bool) and isinstance(c, (int, float)) and math.isfinite(c)
+
+
+def _check(section, f, v, hint):
+    """The value v of field f, checked against its declared type and range."""
+    key = f"{section}.{f.name}"
+    choices, base = choices_of(hint), _base(hint)
+    if isinstance(v, str) and v in choices:
+        return v
+    if base is None or base is str:
+        if not isinstance(v, str) or (choices and v not in choices):
+            raise CaseError(key, v, _allowed(f, hint) or "must be a string")
+        return v
+    if base is bool:
         if not isinstance(v, bool):
             raise CaseError(key, v, "must be true or false")
         return v
-    if want is str:
-        if not isinstance(v, str):
-            raise CaseError(key, v, _allowed(f) or "must be a string")
-        if md["choices"] and v not in md["choices"]:
-            raise CaseError(key, v, _allowed(f))
-        return v
-    if want is int:
-        if isinstance(v, bool) or not isinstance(v, int):
-            raise CaseError(key, v, "must be an integer; " + _allowed(f))
-    elif isinstance(v, bool) or not isinstance(v, (int, float)):
-        raise CaseError(key, v, "must be a number; " + _allowed(f))
-    if isinstance(v, float) and not math.isfinite(v):
-        raise CaseError(key, v, "must be finite; " + _allowed(f))
-    lo, hi = md["lo"], md["hi"]
-    if lo is not None and (v < lo or (md["lo_open"] and v == lo)) or hi is not None and v > hi:
-        raise CaseError(key, v, _allowed(f))
-    return int(v) if want is int else float(v)
+    if base == Positions:
+        if not isinstance(v, list) or not all(_real(c) for c in v):
+            raise CaseError(key, v, _allowed(f, hint))
+        return [float(c) for c in v]
+    if base == Points:
+        if not isinstance(v, list) or any(not isinstance(p, list) or len(p) != 2
+                                          or not all(_real(c) for c in p) for p in v):
+            raise CaseError(key, v, _allowed(f, hint))
+        return [[float(a), float(b)] for a, b in v]
+    if choices and isinstance(v, str):
+        raise CaseError(key, v, _allowed(f, hint))
+    return _number(key, f, v, base, hint)
 
 
 def parse_value(text):
@@ -127,11 +169,12 @@ def from_dict(data):
         if not isinstance(raw, dict):
             raise CaseError(sec, raw, "must be a table [" + sec + "]")
         fields = {f.name: f for f in dataclasses.fields(cls)}
+        hints = field_types(cls)
         for name in raw:
             if name not in fields:
                 raise CaseError(f"{sec}.{name}", raw[name],
                                 "unknown field; allowed: " + ", ".join(fields))
-        vals = {name: _check(sec, fields[name], v) for name, v in raw.items()}
+        vals = {name: _check(sec, fields[name], v, hints[name]) for name, v in raw.items()}
         parts[sec] = cls(**vals)
     return resolve(Case(**parts))
 
@@ -238,7 +281,7 @@ def _within_limits(section, name, value, what):
     """A derived value checked against the limits of its field, named as derived."""
     f = next(f for f in dataclasses.fields(SECTIONS[section]) if f.name == name)
     try:
-        _check(section, f, value)
+        _check(section, f, value, declared_type(section, name))
     except CaseError as e:
         raise CaseError(f"{section}.{name}", value, f"{e.allowed} (derived from {what}; give "
                         "it explicitly or change those)") from None
@@ -395,8 +438,10 @@ def field_table():
     """Markdown table of every field (for the README)."""
     rows = ["| key | default | unit | allowed | meaning |", "|---|---|---|---|---|"]
     for sec, cls in SECTIONS.items():
+        hints = field_types(cls)
         for f in dataclasses.fields(cls):
             d = f.default if f.default is not dataclasses.MISSING else f.default_factory()
             rows.append(f"| `{sec}.{f.name}` | {'derived' if d is None else repr(d)} | "
-                        f"{f.metadata['unit']} | {_allowed(f)} | {f.metadata['doc']} |")
+                        f"{f.metadata['unit']} | {_allowed(f, hints[f.name])} | "
+                        f"{f.metadata['doc']} |")
     return "\n".join(rows)
