@@ -3,29 +3,33 @@
 PY ?= python3
 VENV := .venv
 BIN := $(VENV)/bin
-CASE ?= cases/laminar-d010.toml
+CASE ?= laminar-d010
 export OPENBLAS_NUM_THREADS := 1
 export OMP_NUM_THREADS := 1
 export MKL_NUM_THREADS := 1
 
-.PHONY: run demo test validate bench paper clean
+.PHONY: run demo test test-slow validate bench paper clean
 
 $(BIN)/python:
 	$(PY) -m venv $(VENV)
 	$(BIN)/python -m pip install -q --upgrade pip
 
 $(VENV)/.installed: $(BIN)/python pyproject.toml
-	$(BIN)/python -m pip install -q -e '.[test]'
+	$(BIN)/python -m pip install -q -e '.[test,studies]'
 	touch $@
 
 run: $(VENV)/.installed
 	$(BIN)/sphflume run $(CASE)
 
 demo: $(VENV)/.installed
-	$(BIN)/sphflume run cases/tutorial.toml --force
+	$(BIN)/sphflume run tutorial --force
 
+# the default suite on every core (pytest-xdist); the slow one: flume runs of 10 s or more
 test: $(VENV)/.installed
-	$(BIN)/python -m pytest -q
+	$(BIN)/python -m pytest -q -n auto
+
+test-slow: $(VENV)/.installed
+	$(BIN)/python -m pytest -q -n auto -m slow
 
 validate: $(VENV)/.installed
 	$(BIN)/python -m pytest -q -m validation

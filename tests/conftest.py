@@ -4,6 +4,10 @@ small validated channel cases."""
 import os
 
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+if os.environ.get("PYTEST_XDIST_WORKER"):
+    # one numba thread a worker: `make test` runs a worker on each core, and two threads
+    # a worker on two cores made every parallel loop wait for the other worker's
+    os.environ.setdefault("NUMBA_NUM_THREADS", "1")
 
 from pathlib import Path
 

@@ -1,12 +1,14 @@
 """advection: the particle update's shifting near the free surface."""
 
 import numpy as np
+import pytest
 
 from sphflume import operators as op
 from sphflume.free_surface import surface_normal
 from sphflume.kernel import w
 
 
+@pytest.mark.slow
 def test_shifting_does_not_lift_the_rows_below_a_flat_surface(make_cloud):
     """Within a kernel of the free surface the shift runs along the surface only
     (Lind et al. 2012): neither the surface row nor the row below moves across it.

@@ -28,6 +28,7 @@ def test_one_block_sweep_is_gauss_seidel(forward):
     assert np.abs(x - ref).max() < 1e-13 * np.abs(ref).max()
 
 
+@pytest.mark.slow
 def test_blocks_keep_the_iterations_and_the_solution():
     """40,000 unknowns in 16 blocks: CG reaches 1e-8 in at most 2 iterations more than
     with one block (plain symmetric Gauss-Seidel), and solves the system."""

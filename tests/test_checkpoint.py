@@ -59,6 +59,7 @@ def reference(tmp_path_factory):
     return json.loads((d / "summary.json").read_text())
 
 
+@pytest.mark.slow
 def test_killed_run_resumes_to_the_same_state(reference, tmp_path):
     d = tmp_path / "killed"
     p = subprocess.Popen([sys.executable, "-m", "sphflume.cli", "run", *CASE, "--out", str(d)],
@@ -80,6 +81,7 @@ def test_killed_run_resumes_to_the_same_state(reference, tmp_path):
     _all_readable(d)
 
 
+@pytest.mark.slow
 def test_an_existing_run_is_not_overwritten(reference, tmp_path):
     d = tmp_path / "twice"
     assert _cli("run", *CASE, "--set", "run.t_end=0.05", "--set", "output.average_window=0.02", "--set", "output.interval=0.05", "--set", "output.checkpoint_interval=0.05", "--out", str(d)).returncode == 0
@@ -95,6 +97,7 @@ def test_resume_of_a_folder_without_checkpoint_is_bad_input(tmp_path):
     assert r.returncode == 2 and "checkpoint" in r.stderr and "Traceback" not in r.stderr
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("sig", [signal.SIGTERM, signal.SIGINT])
 def test_a_signalled_run_stops_cleanly_and_resumes(reference, tmp_path, sig):
     """kill (SIGTERM) or kill -INT, also for a run started in the background (where the
@@ -176,6 +179,7 @@ def test_a_kill_while_writing_leaves_only_complete_files(tmp_path):
     assert all(not f.startswith(".") for f in listed)
 
 
+@pytest.mark.slow
 def test_restart_from_another_runs_checkpoint(reference, tmp_path):
     """--restart-from starts a new run from a finished run's flow state with other
     settings (here the paper's fixed dt); another geometry is bad input (exit 2)."""
@@ -233,6 +237,7 @@ def test_a_checkpoint_of_another_format_is_refused(tmp_path):
         checkpoint.time_of(path)
 
 
+@pytest.mark.slow
 def test_a_finished_run_goes_on_with_t_end(reference, tmp_path):
     """`resume DIR --t-end T` runs a finished run on: the state at T is the uninterrupted
     run's, and the profile is averaged over the window before the new end (not mixed with
@@ -252,6 +257,7 @@ def test_a_finished_run_goes_on_with_t_end(reference, tmp_path):
     assert "t_end = 3.0" in (d / "case.toml").read_text()
 
 
+@pytest.mark.slow
 def test_progress_into_a_log_file_is_a_line_every_30_s_not_every_10_steps(tmp_path):
     """Redirected to a file (a batch job's log), the progress bar redraws at most once in
     its 30-s interval: a 1.5-s run of a few hundred steps writes its opening and closing

@@ -64,6 +64,7 @@ def study(tmp_path_factory):
     numba.set_num_threads(numba.config.NUMBA_NUM_THREADS)
 
 
+@pytest.mark.slow
 def test_a_dt_series_writes_its_order(study):
     out, record = study
     assert [r["status"] for r in record["runs"]] == ["finished"] * 3

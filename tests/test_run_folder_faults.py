@@ -42,6 +42,7 @@ def reference(tmp_path_factory):
             for t in (0.6, 1.0)}
 
 
+@pytest.mark.slow
 def test_two_writers_race_for_one_folder(tmp_path):
     """Two `run`s started at once into one new folder: exactly one runs (exit 0), the
     other is refused with exit 2 and one line naming the holder's pid and host."""
@@ -58,6 +59,7 @@ def test_two_writers_race_for_one_folder(tmp_path):
     assert json.loads((d / "summary.json").read_text())["status"] == "finished"
 
 
+@pytest.mark.slow
 def test_a_lock_left_by_a_dead_process_is_no_obstacle(tmp_path):
     """A run killed with SIGKILL leaves run.lock behind; `resume` takes the folder."""
     d = tmp_path / "dead"
@@ -84,6 +86,7 @@ def _damage(path, how):
         path.write_bytes(bytes(data))
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("how", ["truncated", "bit-flipped"])
 def test_a_damaged_checkpoint_falls_back_to_the_previous_one(reference, tmp_path, how):
     """The newest checkpoint damaged: `resume --t-end` names it in one line, goes on from
@@ -151,6 +154,7 @@ def test_a_full_disk_stops_the_run_and_resume_finishes_it(reference, tmp_path, m
     assert s["status"] == "finished" and s["state_digest"] == reference[0.6]
 
 
+@pytest.mark.slow
 def test_a_kill_during_a_checkpoint_write_leaves_a_good_checkpoint(reference, tmp_path):
     """A checkpoint every step, killed at a random moment: a verified checkpoint
     remains (the newest, or the previous one), and resume ends in the uninterrupted
@@ -172,6 +176,7 @@ def test_a_kill_during_a_checkpoint_write_leaves_a_good_checkpoint(reference, tm
     assert json.loads((d / "summary.json").read_text())["state_digest"] == reference[0.6]
 
 
+@pytest.mark.slow
 def test_a_checkpoint_of_another_case_is_named(tmp_path):
     """A checkpoint copied in from a run of another flume (here 1.2 m instead of 1 m) is
     refused on load with one line naming the file and the field that differs; `resume`

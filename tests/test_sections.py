@@ -152,6 +152,7 @@ def coarse_trench(tmp_path_factory):
     return run(c, tmp_path_factory.mktemp("trench"), quiet=True)
 
 
+@pytest.mark.slow
 def test_the_steep_trench_separates_and_the_inflow_stays_hydrostatic(coarse_trench):
     """Over the 1:3 slope the averaged near-bed flow reverses between the lip (x = 1.5 m)
     and the floor's first metre (measured: 1.95-2.07 m, u down to -0.017 m/s); the inflow

@@ -120,6 +120,7 @@ def _kill_a_worker_midway(client, out, killed):
         time.sleep(0.05)
 
 
+@pytest.mark.slow
 def test_a_study_on_a_local_dask_cluster_survives_a_killed_worker(tmp_path, one_numba_thread):
     """Three runs on two workers; one worker is killed while its run is past its first
     checkpoint. Dask gives the task to a worker again, the run resumes from its
@@ -159,6 +160,7 @@ def test_the_paper_s_table_names_a_case_file_a_row():
     assert len(runs) == 11 and all((ROOT / "cases" / f"{r.name}.toml").is_file() for r in runs)
 
 
+@pytest.mark.slow
 def test_study_resume_reads_the_plan_from_study_json(tmp_path):
     """A stopped study is taken up from its study.json (here: everything finished, so
     the resume skips every run and exits 0)."""
@@ -173,6 +175,7 @@ def test_study_resume_reads_the_plan_from_study_json(tmp_path):
     assert len(saved["invocations"]) == 2 and saved["invocations"][1]["runs_made"] == []
 
 
+@pytest.mark.slow
 def test_a_study_with_a_later_end_runs_its_runs_on(tmp_path):
     """The same study asked for a later run.t_end goes on from each run's checkpoint
     (as `sphflume resume --t-end`) instead of refusing the folders or starting again."""

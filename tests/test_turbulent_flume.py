@@ -40,6 +40,7 @@ def runs():
         "wall-function": ["bed.treatment=mirror", "bed.wall_function=log-law"]}.items()}
 
 
+@pytest.mark.slow
 def test_sps_adds_the_bed_drag(runs):
     """Next to the fixed bed the SPS eddy viscosity ((Cs dx)^2 |S| ~ 4e-5 m^2/s, 40 nu0)
     slows the first row: measured 0.530 m/s with SPS, 0.542 m/s without, after 0.5 s."""
@@ -89,6 +90,7 @@ def budgets(tmp_path_factory):
     return out
 
 
+@pytest.mark.slow
 def test_mixing_length_carries_the_uniform_flow_stress(budgets):
     """A uniform flow carries g S0 (d - y) at every height. The SPS of eq. (4), whose
     length is the particle's Cs dx, carries a small share of it (dx = 0.005: 0.5%,
@@ -126,6 +128,7 @@ def beds(tmp_path_factory):
     return out
 
 
+@pytest.mark.slow
 def test_a_rough_bed_holds_the_rough_law_of_the_wall(beds):
     """Over the rough bed the section (x = 0.8 m, 1-2 s) keeps the rough law
     u* ln(30 y/k_s)/kappa it was fed (measured L2 2.0%; 41% from the smooth law), the
