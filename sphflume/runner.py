@@ -11,6 +11,7 @@ from pathlib import Path
 import numba
 import numpy as np
 import tomli_w
+from numba.core import event as numba_event
 from threadpoolctl import threadpool_limits
 
 from . import __version__
@@ -108,8 +109,9 @@ class Runner:
     runner's own state (history, .pvd index, output counters, wall time), which goes
     into every checkpoint."""
 
-    def __init__(self, case, out):
-        self.case, self.out = case, out
+    def __init__(self, case, out, clock, warnings=()):
+        """clock: the CompileClock of this session; warnings: what is said of the case."""
+        self.case, self.out, self.clock, self.warnings = case, out, clock, list(warnings)
         self.sim = Simulation(case)
         sim = self.sim
         self.sampler = ProfileSampler(case, sim.geometry, sim.flume)
@@ -129,6 +131,8 @@ class Runner:
                 log.line(f"warning: {p}; resuming from {path.name} (t = {self.sim.t:.6g} s)",
                          echo=True)
             self.st["resumed"] += 1
+            # compilation of the earlier sessions; this one's comes from the clock
+            self.st["compile_before"] = self.st.get("compile_s", 0.0)
             self.sampler.restore(self.st["sampler"])
         elif restart is not None:
             _restart(self.sim, restart, self.case, self.st)
@@ -137,6 +141,10 @@ class Runner:
 
     def wall(self):
         return self.st["wall_before"] + time.perf_counter() - self.t0
+
+    def compiled(self):
+        """Seconds of the run's wall time that numba spent compiling (all sessions)."""
+        return self.st.get("compile_before", 0.0) + self.clock.seconds
 
     def record(self):
         """One line of history.csv: the instantaneous profile against the reference."""
@@ -177,6 +185,7 @@ class Runner:
 
     def save_checkpoint(self):
         self.st["sampler"] = self.sampler.state()
+        self.st["compile_s"] = self.compiled()
         wall = self.wall()
         self.st["wall_before"] = wall
         self.t0 = time.perf_counter()
@@ -227,12 +236,14 @@ class Runner:
                 pass
         s = self.summary
         try:
-            s.update(summarise(self.case, sim, self.sampler, self.out, self.st["wall_before"],
+            s.update(summarise(self.case, sim, self.sampler, self.out,
+                               self.st["wall_before"] - self.compiled(),
                                self.st["particle_steps"]))
+            s["compile_time_s"] = round(self.compiled(), 3)
         except OSError as e:  # a full disk: the summary says what could not be written
             status, reason = "failed", "; ".join(filter(None, [reason, f"outputs: {e}"]))
         s.update(status=status, state_digest=checkpoint.state_digest(sim.parts),
-                 resumed=self.st["resumed"])
+                 resumed=self.st["resumed"], warnings=list(self.warnings))
         if reason:
             s["reason"] = reason
         s.update({k: float(f"{v:.10g}") for k, v in s.items() if isinstance(v, float)})
@@ -263,20 +274,41 @@ def run(case, out_dir=None, quiet=False, progress=True, resume=False, force=Fals
         return _run_locked(case, out, quiet, progress, resume, force, restart)
 
 
+class CompileClock(numba_event.Listener):
+    """The wall time numba spends compiling (or loading from its cache), outermost
+    events only: a first run compiles for about a minute, which is not the time loop's."""
+
+    def __init__(self):
+        self.seconds, self.depth = 0.0, 0
+
+    def on_start(self, event):
+        if self.depth == 0:
+            self.t0 = time.perf_counter()
+        self.depth += 1
+
+    def on_end(self, event):
+        self.depth -= 1
+        if self.depth == 0:
+            self.seconds += time.perf_counter() - self.t0
+
+
 def _run_locked(case, out, quiet, progress, resume, force, restart):
     out = prepare_folder(case, out, resume, force)
     log = RunLog(out / "run.log")
     log.line(f"sphflume {__version__}: {'resume' if resume else 'run'} of {case.case.name} "
              f"to t = {case.run.t_end:g} s into {out}/")
-    for w in warnings_for(case):
-        log.line(f"warning: {w}", echo=True)
+    warnings = warnings_for(case)
+    for w in warnings:  # in run.log and summary.json; on the terminal unless quiet
+        log.line(f"warning: {w}", echo=not quiet)
     progress = Progress(log, case.run.t_end, progress and not quiet)
-    runner = Runner(case, out)
-    runner.start(resume, restart, log)
-    try:
-        status, reason = runner.loop(progress)
-    finally:
-        progress.close(runner.sim)
+    clock = CompileClock()
+    with numba_event.install_listener("numba:compile", clock):
+        runner = Runner(case, out, clock, warnings)
+        runner.start(resume, restart, log)
+        try:
+            status, reason = runner.loop(progress)
+        finally:
+            progress.close(runner.sim)
     runner.st["wall_before"] = runner.wall()
     runner.t0 = time.perf_counter()
     summary = runner.finish(status, reason)

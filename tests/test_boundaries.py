@@ -1,23 +1,16 @@
 """boundaries: the registries that build a bed, an inflow and an outflow by name from
 the case, and the one interface each kind answers."""
 
-import dataclasses
-
 from sphflume import boundaries
-from sphflume.boundaries import Bed, Inflow
-from sphflume.case.fields import Bed as BedFields
-from sphflume.case.fields import Inflow as InflowFields
+from sphflume.boundaries import Bed, Inflow, Outflow
 
 
-def _choices(section, name):
-    return set(next(f for f in dataclasses.fields(section) if f.name == name).metadata["choices"])
-
-
-def test_every_case_choice_has_a_class_and_every_class_a_choice():
-    assert set(boundaries.BEDS) == _choices(BedFields, "treatment")
-    assert set(boundaries.INFLOWS) == _choices(InflowFields, "treatment")
+def test_every_registered_class_answers_its_roles_interface():
+    """(The registries against the case's choices: tests/test_strategies.py.)"""
     assert all(issubclass(k, Bed) for k in boundaries.BEDS.values())
     assert all(issubclass(k, Inflow) for k in boundaries.INFLOWS.values())
+    assert all(issubclass(k, Outflow) for k in boundaries.OUTFLOWS.values())
+    assert issubclass(boundaries.EndWall, Inflow) and issubclass(boundaries.EndWall, Outflow)
 
 
 def test_each_role_is_built_by_name(channel_case):

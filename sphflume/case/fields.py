@@ -224,7 +224,7 @@ class InflowSection:
                              "'buffer'): 'zero-gradient', hydrostatic plus the row-wise mean P' "
                              "of the fluid within 2h downstream (from the step before); "
                              "'hydrostatic', P' = 0 at the inlet (removes the inlet oscillation "
-                             "of d = 0.4 m at dt = 2e-3, README Known limitations)")
+                             "of d = 0.4 m at dt = 2e-3, docs/measurements.md, Known limitations)")
     melt_offset: float = F(0.2, "the wall column melts past x_in + melt_offset dx", "dx", lo=0.2,
                            hi=0.3)
     damping_length: float = F(0.0, "length of a sponge downstream of the inlet in which the "
@@ -272,7 +272,10 @@ class OutputSection:
                        "(columns x_m, elevation_m, u_m_per_s; a section takes the rows within "
                        "dx of its x), a path relative to the case file; '' = none")
     probes: Points = F([], "points [[x, y], ...] whose u, v, p are written at every "
-                     "output.interval (probes.csv)", "m")
+                     "output.interval (probes.csv); x along the flume, y the elevation in the "
+                     "flume frame (the bed polyline's frame: y = 0 is the inflow's bed, the "
+                     "water surface starts at y = flow.depth there); a probe above the water "
+                     "reads NaN until the water reaches it", "m")
     average_window: float | None = F(None, "time window at the end of the run over which the "
                                      "profile is averaged; default 20% of t_end, at most 5 s", "s",
                                      lo=0.0, lo_open=True)

@@ -26,7 +26,8 @@ class CaseError(ValueError):
         # one line whatever the input holds: odd keys are quoted, long values cut
         key = key if key.isprintable() else repr(key)
         text = repr(value)
-        text = text if len(text) <= 80 else text[:77] + "..."
+        # a long value is cut in the middle: a path keeps its file name
+        text = text if len(text) <= 80 else text[:32] + "..." + text[-45:]
         allowed = "".join(c if c.isprintable() else repr(c)[1:-1] for c in str(allowed))
         self.key, self.value, self.allowed = key, value, allowed
         super().__init__(f"{key} = {text}: {allowed}")
@@ -423,6 +424,12 @@ def warnings_for(c):
                        f"fluid reaches the section (x = {c.output.section:g} m at "
                        f"{c.flow.feed_velocity:.3g} m/s: {transit:.1f} s); the profile is "
                        "the initial fill's")
+    surface = (c.flume.bed[0][1] if c.flume.bed else 0.0) + c.flow.depth
+    for pt in c.output.probes:
+        if pt[1] > surface:
+            out.append(f"output.probes: {pt} stands above the water (y is an elevation in the "
+                       f"flume frame; the surface starts at y = {surface:g} m): it reads NaN "
+                       "until the water reaches it")
     if c.turbulence.model == "mixing-length" and c.bed.treatment == "dummy":
         # the first row's l^2 |S|, its |S| taken against the no-slip wall's zero velocity,
         # becomes the bed stress (measured on turbulent-d010: the flow carried 200% of
