@@ -32,9 +32,9 @@ import numba  # noqa: E402
 from threadpoolctl import threadpool_limits  # noqa: E402
 
 from sphflume import case as C  # noqa: E402
-from sphflume import neighbourhood as neighbourhood_module  # noqa: E402
-from sphflume import projection as projection_module  # noqa: E402
 from sphflume import simulation as sim_module  # noqa: E402
+from sphflume import step_fields as step_fields_module  # noqa: E402
+from sphflume.pressure import projection as projection_module  # noqa: E402
 from sphflume.io import checkpoint  # noqa: E402
 from sphflume.pressure import amg_cg  # noqa: E402
 from sphflume.simulation import Simulation  # noqa: E402
@@ -69,8 +69,8 @@ class PhaseTimer:
     def __init__(self, sim):
         self.total, self._stack, self._undo = {}, [], []
         for obj, attr, phase in (
-                (sim_module, "neighbourhood", "density, kernel correction, free surface"),
-                (neighbourhood_module, "find_neighbours", "neighbour search"),
+                (sim_module, "step_fields", "density, kernel correction, free surface"),
+                (step_fields_module, "find_neighbours", "neighbour search"),
                 (sim.momentum, "predictor", "predictor (viscous, turbulence)"),
                 (sim.projection, "source", "PPE source"),
                 (projection_module, "assemble", "PPE assembly"),
@@ -137,7 +137,7 @@ def rss_mb():
 
 
 def bench(name, dx, steps, warmup, threads, profile, overrides, start=None):
-    c = C.load(os.path.join(ROOT, "cases", f"{name}.toml"), [f"numerics.dx={dx}", *overrides])
+    c = C.load(name, [f"numerics.dx={dx}", *overrides])  # a shipped case by name
     rss0 = rss_mb()  # the interpreter, numba and the compiled kernels
     sim = Simulation(c)
     if start:  # a developed state (a run's checkpoint.npz of the same case and dx)

@@ -8,7 +8,6 @@ import numpy as np
 
 from .boundaries import INFLOWS, OUTFLOWS, EndWall
 from .particles import FLUID, OUTFLOW
-from .post.averages import Averages
 
 
 class Channel:
@@ -75,11 +74,6 @@ class Channel:
         """The water column at rest over a local bed level: to the inflow's surface."""
         return geometry.surface - bed
 
-    def averages(self, geometry):
-        """The time averages beyond the section (post.averages): the sections, the
-        inflow line, the bed line and the field grid."""
-        return Averages(self.case, geometry)
-
 
 class Tank(Channel):
     """flume.type = 'tank': a closed box, walls at x = 0 and x = L closing the bed."""
@@ -126,9 +120,6 @@ class Tank(Channel):
 
     def water_column(self, geometry, bed):
         return geometry.depth
-
-    def averages(self, geometry):
-        return None
 
 
 FLUMES = {"channel": Channel, "tank": Tank}  # flume.type

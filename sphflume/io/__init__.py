@@ -1,1 +1,2 @@
-"""Input and output of a run: checkpoints, the files a person opens, the figures."""
+"""Input and output of a run: checkpoints, the files a person opens, run.log, the folder's
+lock and the provenance of a run."""

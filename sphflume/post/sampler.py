@@ -5,6 +5,7 @@ import numpy as np
 
 from ..hydraulics import laminar_profile, power_law_profile
 from ..particles import FLUID, OUTFLOW
+from .averages import Averages
 from .interpolation import interpolate
 from .profiles import power_law_amplitude, profile_points
 
@@ -16,8 +17,8 @@ class ProfileSampler:
     def __init__(self, case, geometry, flume):
         self.case = case
         dx = case.numerics.dx
-        # the sections, the inflow line, the bed line and the field grid (channels)
-        self.averages = flume.averages(geometry)
+        # the sections, the inflow line, the bed line and the field grid of a flow
+        self.averages = Averages(case, geometry) if flume.flowing else None
         bed = float(geometry.bed_height(case.output.section))
         # the water column at rest over the local bed: the lattice depth over a uniform bed
         column = flume.water_column(geometry, bed)
