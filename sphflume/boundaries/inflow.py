@@ -4,10 +4,11 @@ and the open inlet buffer, each laying its own three columns of particles."""
 import numpy as np
 
 from ..particles import FLUID, INFLOW_DUMMY, INFLOW_WALL, INLET
+from .end import End
 from .rows import row_means, row_of
 
 
-class Inflow:
+class Inflow(End):
     """What the time step asks of the upstream end, stage by stage; the defaults do
     nothing."""
 
@@ -30,16 +31,6 @@ class Inflow:
     def discharge(self, t):
         """Volume discharge per unit width fed at time t (m^2/s)."""
         return 0.0
-
-    def behind(self, parts):
-        """Mask of the particles that are behind the upstream end (a leak if fluid)."""
-        return np.zeros(parts.n, bool)
-
-    def state(self):
-        return {}
-
-    def set_state(self, s):
-        pass
 
 
 class MeltingPiston(Inflow):

@@ -5,26 +5,17 @@ same with a radiation condition for long waves."""
 import numpy as np
 
 from ..particles import FLUID, OUTFLOW
+from .end import End
 from .rows import row_means, row_of
 
 
-class Outflow:
+class Outflow(End):
     """What the time step asks of the downstream end; the defaults do nothing."""
 
     deleted = 0
 
     def update(self, parts, q_in, dt):
         """After the position update: reclassify, prescribe and delete outflow particles."""
-
-    def behind(self, parts):
-        """Mask of the particles beyond the downstream end (a leak if fluid)."""
-        return np.zeros(parts.n, bool)
-
-    def state(self):
-        return {}
-
-    def set_state(self, s):
-        pass
 
 
 class FrozenOutflow(Outflow):
