@@ -14,13 +14,16 @@ import json
 from pathlib import Path
 
 import numpy as np
+import pandas as pd
+
+from .case import load
+from .runner import run as run_case
 
 
 def load_case(path, overrides=None):
     """A validated Case from a TOML file, with fields overridden by a dict
     ({"flow.depth": 0.15} or {"flow": {"depth": 0.15}}); a bad value raises
     sphflume.case.CaseError naming the field, its value and what is allowed."""
-    from .case import load
     return load(path, overrides or {})
 
 
@@ -39,7 +42,6 @@ class Run:
     @property
     def case(self):
         """The resolved case the run was made with."""
-        from .case import load
         return load(self.dir / "case.toml")
 
     @property
@@ -49,7 +51,6 @@ class Run:
         return json.loads(p.read_text()) if p.is_file() else {}
 
     def _table(self, name):
-        import pandas as pd
         p = self.dir / name
         if not p.is_file():
             raise FileNotFoundError(f"{p} was not written (the run has no averaged profile "
@@ -83,7 +84,6 @@ def run(case_or_path, out=None, overrides=None, quiet=False, force=False, resume
     A folder holding another run raises sphflume.runner.OutputExists unless force;
     resume continues the run checkpointed in `out`; restart_from (a checkpoint.npz of
     another run, same geometry) starts from that run's flow state."""
-    from .runner import run as run_case
     case = case_or_path
     if isinstance(case_or_path, (str, Path)):
         case = load_case(case_or_path, overrides)

@@ -9,14 +9,6 @@ from .kernel import w
 from .particles import FLUID, INLET, OUTFLOW
 
 
-def kernel_sum(nb, *fields, where=None):
-    """sum_b f_b W_ab for each field f (N,), as one (N, k) array; only at the particles
-    of the mask `where` (0 elsewhere), if given."""
-    n = nb.indptr.shape[0] - 1
-    where = np.ones(n, np.bool_) if where is None else np.ascontiguousarray(where, np.bool_)
-    return op.kernel_sum(nb.indptr, nb.j, nb.wij, np.column_stack(fields).astype(float), where)
-
-
 def near_surface(nb, surf):
     """Particles that are free surface or have a free-surface neighbour."""
     return op.any_neighbour(nb.indptr, nb.j, np.ascontiguousarray(surf, np.bool_))
@@ -29,7 +21,7 @@ def surface_normal(nb, surf, normal, h, near=None):
     # 0 away from the surface: sum only where a surface particle is in reach
     if near is None:
         near = near_surface(nb, surf)
-    n = kernel_sum(nb, s * normal[:, 0], s * normal[:, 1], where=near)
+    n = op.kernel_sums(nb, s * normal[:, 0], s * normal[:, 1], where=near)
     n += (s * w(0.0, h))[:, None] * normal  # self term, same scale as the neighbours'
     g = np.sqrt((n ** 2).sum(1))
     return np.where(g[:, None] > 1e-12, n / np.maximum(g, 1e-300)[:, None], 0.0)
@@ -78,13 +70,13 @@ def filter_surface_velocity(nb, parts, vel, sel, vol, beta, h, grad=None):
     fw = np.where((k == FLUID) | (k == OUTFLOW) | (k == INLET), vol, 0.0)
     fw0 = fw * w(0.0, h)  # the self term
     if grad is None:
-        s = kernel_sum(nb, fw, fw * vel[:, 1], where=sel)
+        s = op.kernel_sums(nb, fw, fw * vel[:, 1], where=sel)
         den = np.maximum(s[:, 0] + fw0, 1e-300)
         num = s[:, 1] + fw0 * vel[:, 1]
         vel[sel, 1] += beta * (num[sel] / den[sel] - vel[sel, 1])
         return
     pos = parts.pos
-    s = kernel_sum(nb, fw, fw * vel[:, 0], fw * vel[:, 1], fw * pos[:, 0], fw * pos[:, 1],
+    s = op.kernel_sums(nb, fw, fw * vel[:, 0], fw * vel[:, 1], fw * pos[:, 0], fw * pos[:, 1],
                    where=sel)
     den = np.maximum(s[:, 0] + fw0, 1e-300)
     # sums of f_b - f_a (the self term adds nothing to a difference)

@@ -5,8 +5,8 @@ split (the paper's scheme) P_h = 0 and the PPE solves the whole pressure."""
 
 import numpy as np
 
-from .free_surface import kernel_sum
 from .kernel import w
+from .operators import kernel_sums
 
 
 class Unsplit:
@@ -48,7 +48,7 @@ class HydrostaticSplit(Unsplit):
         loses that support smoothly and falls (kernel fill: 1 inside, 0.94 on a flat
         surface, V W(0) = 0.32 alone)."""
         vol = np.where(f.vol > 0, m / rho0, 0.0)
-        fill = kernel_sum(f.nb, vol)[:, 0] + vol * w(0.0, h)
+        fill = kernel_sums(f.nb, vol)[:, 0] + vol * w(0.0, h)
         support = np.clip((fill - 0.4) / 0.3, 0.0, 1.0)
         fluid = f.fluid
         acc[fluid, 1] -= self.gy * support[fluid]

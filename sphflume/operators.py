@@ -383,3 +383,11 @@ def boundary_pressure(p, kind, partner, pos, rho0, gx, gy):
 def is_solved(kind):
     """Kinds whose pressure the PPE solves (when not free surface)."""
     return (kind == FLUID) | (kind == WALL) | (kind == INFLOW_WALL)
+
+
+def kernel_sums(nb, *fields, where=None):
+    """sum_b f_b W_ab for each field f (N,), as one (N, k) array; only at the particles
+    of the mask `where` (0 elsewhere), if given."""
+    n = nb.indptr.shape[0] - 1
+    where = np.ones(n, np.bool_) if where is None else np.ascontiguousarray(where, np.bool_)
+    return kernel_sum(nb.indptr, nb.j, nb.wij, np.column_stack(fields).astype(float), where)

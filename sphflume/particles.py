@@ -52,9 +52,6 @@ class Particles:
     def n(self):
         return self.pos.shape[0]
 
-    def count(self, kind):
-        return int(np.count_nonzero(self.kind == kind))
-
     def append(self, pos, vel, kind, p=None, rho0=1000.0):
         """Add particles, reusing parked slots first; returns their indices."""
         k = pos.shape[0]

@@ -8,6 +8,8 @@ import sys
 from datetime import datetime, timezone
 from pathlib import Path
 
+from .. import __version__
+
 
 def commit():
     """The git commit of the sphflume source ("+dirty" with uncommitted changes to
@@ -40,7 +42,6 @@ def provenance(threads, source_commit=None):
     """summary.json's `provenance`: version, commit (`source_commit`, taken when the run
     started, or now), host, CPU, cores, threads, Python, and when the record was made
     (UTC)."""
-    from .. import __version__
     return dict(sphflume=__version__, commit=source_commit or commit(), host=platform.node(),
                 cpu=_cpu(), cores=os.cpu_count(), threads=int(threads),
                 python=sys.version.split()[0],
