@@ -62,8 +62,11 @@ def _plan(args):
         except (OSError, ValueError, KeyError) as e:
             raise ValueError(f"study resume = {args.dir!r}: no readable study.json ({e})") from None
         for key in ("case", "table", "restart_from"):  # as given, from where it was given
-            if plan.get(key) and not Path(plan[key]).is_absolute():
-                plan[key] = str(Path(plan.get("cwd", ".")) / plan[key])
+            given = plan.get(key)
+            if given and not Path(given).is_absolute():
+                there = Path(plan.get("cwd", ".")) / given
+                # a shipped case's name stays a name (no such file where it was given)
+                plan[key] = str(there) if there.exists() or key != "case" else given
         return plan, Path(args.dir)
     plan = dict(kind=args.kind, case=args.case, set=list(args.set),
                 restart_from=args.restart_from, cwd=os.getcwd())

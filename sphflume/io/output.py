@@ -3,6 +3,7 @@ so an interrupted run never leaves a half-written file."""
 
 import json
 import os
+import shutil
 import tempfile
 from pathlib import Path
 
@@ -24,8 +25,11 @@ FILE_MODE = _file_mode()
 
 def atomic_write(path, writer, suffix="", keep_previous=None):
     """Call writer(tmp_path), then rename tmp_path onto path (with the umask's mode);
-    keep_previous: a path the file being replaced is renamed to first (a pair of
-    complete files: a kill between the two renames leaves the previous one)."""
+    keep_previous: a path that takes the file being replaced first. The file at path is
+    there at every moment: the previous one is hard-linked (or copied) to a temporary
+    that is renamed onto keep_previous, and only then is the new one renamed onto path
+    (renaming the old file away first left a moment without one, and a kill in it a
+    folder with checkpoint.prev.npz alone)."""
     path = Path(path)
     # hidden and ending in .tmp: a temporary left by a kill never looks like an output
     # (readers, globs for *.npz / *.vtu); the writers are given their format explicitly
@@ -35,12 +39,24 @@ def atomic_write(path, writer, suffix="", keep_previous=None):
         writer(tmp)
         os.chmod(tmp, FILE_MODE)
         if keep_previous is not None and path.exists():
-            os.replace(path, keep_previous)
+            _keep(path, Path(keep_previous))
         os.replace(tmp, path)
     except BaseException:
         if os.path.exists(tmp):
             os.unlink(tmp)
         raise
+
+
+def _keep(path, previous):
+    """previous becomes a copy of path (a hard link where the file system has them),
+    renamed into place whole."""
+    link = previous.with_name("." + previous.name + ".tmp")
+    link.unlink(missing_ok=True)
+    try:
+        os.link(path, link)
+    except OSError:
+        shutil.copy2(path, link)
+    os.replace(link, previous)
 
 
 def write_text(path, text):
