@@ -247,7 +247,9 @@ def _report(summary):
     # the files this run wrote, complete (summary.json's own list), that are still there
     written = ", ".join(n for n in summary.get("files_written", []) if (Path(out) / n).exists())
     print(f"sphflume: {summary['status']} after {summary['steps']} steps, "
-          f"t = {summary['t_end_s']:.3f} s, wall {summary['wall_time_s']:.1f} s; results in "
+          f"t = {summary['t_end_s']:.3f} s, wall {summary['wall_time_s']:.1f} s"
+          + (f" (+{summary['compile_time_s']:.0f} s compiling, once)"
+             if summary.get("compile_time_s", 0) >= 1 else "") + "; results in "
           f"{out}/ ({written})")
     if "profile_l2_error" in summary:
         at = f"sphflume: profile at x = {summary['profile_section_x_m']:.3f} m: relative L2 error"
