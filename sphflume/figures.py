@@ -290,8 +290,9 @@ def convergence_figure(conv):
     fig, axes = _subplots(1, 3, figsize=(12, 4.4))
     ax = axes[0]
     ax.plot(conv["u_law_m_per_s"], y, "k-", lw=1, label=conv.get("law", "law"))
-    if conv.get("u_richardson_m_per_s"):
-        ax.plot(conv["u_richardson_m_per_s"], y, "k:", label="Richardson extrapolation")
+    if conv.get("u_richardson_m_per_s"):  # None where the runs do not converge monotonically
+        rich = np.array([np.nan if v is None else v for v in conv["u_richardson_m_per_s"]])
+        ax.plot(rich, y, "k:", label="Richardson extrapolation")
     for r, ui in zip(conv["runs"], u):
         ax.plot(ui, y, "o-", ms=3, lw=0.8, label=f"{sym} = {r['value']:g} {unit}")
     ax.set_xlabel("u (m/s)")

@@ -56,3 +56,33 @@ def test_a_series_of_profile_tables_gives_its_order_on_the_common_depth():
     assert np.abs(np.asarray(c["u_richardson_m_per_s"]) - exact).max() < 0.1 * finest
     errors = [r["l2_vs_law"] for r in c["runs"]]
     assert errors[0] / errors[1] == pytest.approx(2 ** p, rel=0.03)
+
+
+def test_an_unequal_refinement_is_solved_for_its_order():
+    """dx = 0.02, 0.01, 0.004 with an exact error C dx^2: CR = 2 (eq. 22 as written, for
+    a constant ratio, would read 2.49)."""
+    h = np.array([0.02, 0.01, 0.004])
+    u = [np.full(40, 1.0) + 30.0 * hh ** 2 for hh in h]
+    cr, e01, e12 = convergence.order(h, u)
+    assert cr == pytest.approx(2.0, rel=1e-9)
+    assert np.log(e01 / e12) / np.log((h[0] - h[1]) / (h[1] - h[2])) == pytest.approx(2.49, abs=0.01)
+
+
+def test_richardson_only_where_the_runs_converge_monotonically():
+    """Three profiles that converge at every point but one, where the middle run
+    overshoots: the extrapolated profile leaves that point out."""
+    import pandas as pd
+    d = 0.2
+    dxs = [0.01, 0.005, 0.0025]
+    y = np.linspace(0.005, 0.195, 40)
+    law = laminar_profile(y, d, 0.3)
+    tables = []
+    for k, dx in enumerate(dxs):
+        u = law + 5.0 * dx ** 1.5
+        if k == 1:
+            u = u.copy()
+            u[10] = law[10] - 1e-3  # overshoots the limit
+        tables.append(pd.DataFrame({"y_m": y, "u_m_per_s": u, "u_ref_m_per_s": law}))
+    c = convergence.study_order("numerics.dx", dxs, tables, d, ["a", "b", "c"])
+    assert c["monotone_points"] == 39 and c["monotone"][10] is False
+    assert c["u_richardson_m_per_s"][10] is None and c["norm"] == "RMS over the points"

@@ -3,8 +3,10 @@ h1 > h2 > h3 (particle spacings or time steps), their differences E at 40 points
 the depth, the order CR, and the Richardson-extrapolated profile."""
 
 import numpy as np
+from scipy.optimize import brentq
 
 POINTS = 40  # the paper's "40 points from each subfigure"
+NORM = "RMS over the points"  # E of eqs. (22)-(27)
 
 
 def on_common_points(y, u, depth, n=POINTS, bottom=0.0):
@@ -17,17 +19,32 @@ def on_common_points(y, u, depth, n=POINTS, bottom=0.0):
 
 
 def order(h, u):
-    """CR of eq. (22) from three profiles u[0..2] at resolutions h[0] > h[1] > h[2] on the
-    same points: E_01 / E_12 = ((h0 - h1) / (h1 - h2))^CR, E the RMS difference of the
-    consecutive profiles (eq. 24: 2^CR for halved steps). Returns (CR, E_01, E_12)."""
+    """CR from three profiles u[0..2] at resolutions h[0] > h[1] > h[2] on the same
+    points, E the RMS difference of consecutive profiles. An error C h^p gives
+    E_01 / E_12 = (h0^p - h1^p) / (h1^p - h2^p), solved here for p: eq. (24)'s 2^CR for
+    halved steps, and eq. (22)'s ((h0 - h1) / (h1 - h2))^CR where the order is one (the
+    generalised form of eq. 22, as Celik et al. 2008 solve it; eq. 22 itself holds for
+    a constant refinement ratio only: dx = 0.02, 0.01, 0.004 with an exact order 2 would
+    read 2.49). Returns (CR, E_01, E_12); CR is NaN where no order p in (0, 20) fits
+    (E_12 >= E_01: the series does not converge)."""
     h = np.asarray(h, float)
     u = [np.asarray(x, float) for x in u]
     e01 = float(np.sqrt(np.mean((u[0] - u[1]) ** 2)))
     e12 = float(np.sqrt(np.mean((u[1] - u[2]) ** 2)))
-    ratio = (h[0] - h[1]) / (h[1] - h[2])
     if e12 == 0.0 or e01 == 0.0:
         return float("nan"), e01, e12
-    return float(np.log(e01 / e12) / np.log(ratio)), e01, e12
+    target = np.log(e01 / e12)
+
+    def mismatch(p):
+        return np.log((h[0] ** p - h[1] ** p) / (h[1] ** p - h[2] ** p)) - target
+
+    lo, hi = 1e-6, 20.0
+    if np.sign(mismatch(lo)) == np.sign(mismatch(hi)):
+        # below the smallest ratio the series reads no positive order: eq. (22) as
+        # written then gives the (negative) CR the report has always shown
+        ratio = (h[0] - h[1]) / (h[1] - h[2])
+        return float(target / np.log(ratio)), e01, e12
+    return float(brentq(mismatch, lo, hi, xtol=1e-12)), e01, e12
 
 
 def richardson(h, u, cr):
@@ -36,6 +53,13 @@ def richardson(h, u, cr):
     r = float(h[1]) / float(h[2])
     u1, u2 = np.asarray(u[1], float), np.asarray(u[2], float)
     return u2 + (u2 - u1) / (r ** cr - 1.0)
+
+
+def monotone(u):
+    """Points where the three profiles converge monotonically, (u0 - u1)(u1 - u2) > 0:
+    only there is the Richardson extrapolation an estimate of the limit."""
+    u0, u1, u2 = (np.asarray(x, float) for x in u)
+    return (u0 - u1) * (u1 - u2) > 0
 
 
 def _relative_l2(u, ref):
@@ -63,13 +87,19 @@ def study_order(parameter, values, profiles, depth, names):
                             E_fine=e12))
     cr = triples[-1]["CR"]
     extrapolated = richardson(values[-3:], u[-3:], cr) if np.isfinite(cr) and cr > 0 else None
+    mono = monotone(u[-3:])
+    if extrapolated is not None:  # the limit is estimated where the runs converge monotonically
+        extrapolated = np.where(mono, extrapolated, np.nan)
     runs = [dict(name=n, value=float(h), l2_vs_law=_relative_l2(ui, law),
-                 l2_vs_richardson=(_relative_l2(ui, extrapolated)
-                                   if extrapolated is not None else None))
+                 l2_vs_richardson=(_relative_l2(ui[mono], extrapolated[mono])
+                                   if extrapolated is not None and mono.any() else None))
             for n, h, ui in zip(names, values, u)]
     return dict(parameter=parameter, points=int(y.size), depth_m=float(depth),
-                y_range_m=[lo, hi], CR=cr,
+                y_range_m=[lo, hi], CR=cr, norm=NORM,
+                monotone_points=int(mono.sum()), monotone=mono.tolist(),
                 E=[t["E_coarse"] for t in triples] + [triples[-1]["E_fine"]],
                 triples=triples, runs=runs, y_m=y.tolist(), u_m_per_s=[x.tolist() for x in u],
                 u_law_m_per_s=law.tolist(),
-                u_richardson_m_per_s=extrapolated.tolist() if extrapolated is not None else None)
+                u_richardson_m_per_s=([None if not np.isfinite(v) else float(v)
+                                       for v in extrapolated]
+                                      if extrapolated is not None else None))
