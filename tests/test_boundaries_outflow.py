@@ -10,8 +10,8 @@ from sphflume.particles import FLUID, OUTFLOW
 from sphflume.simulation import Simulation
 
 
-def _raise_outlet(sim, dz):
-    """Lift the fluid just upstream of x_out by dz (a long wave's crest arriving)."""
+def _lift_outlet(sim, dz):
+    """Lift the fluid just upstream of x_out by dz (the rows move, no water is added)."""
     P, out = sim.parts, sim.outflow
     near = (P.kind == FLUID) & (P.pos[:, 0] > out.x_out - max(0.1, 4 * sim.h))
     P.pos[near, 1] += dz
@@ -31,22 +31,24 @@ def _prescribed_discharge(sim, c):
 def test_radiating_outflow_passes_the_wave_flux(dz, channel_case):
     c = channel_case(outflow={"velocity": "radiating"})
     sim = Simulation(c)
-    _raise_outlet(sim, dz)
+    _lift_outlet(sim, dz)
     eta = sim.outflow.outlet_depth(sim.parts)
     assert abs(eta - (c.flow.depth + dz)) < 1e-9
     q_in = sim.inflow.discharge(0.0)
+    expect = q_in + math.sqrt(c.fluid.gravity * c.flow.depth) * dz
+    assert abs(sim.outflow.target_discharge(sim.parts, q_in, 1e-3) - expect) < 1e-6 * q_in
+    sim.outflow.eta = None  # the first call again, for update()
     sim.outflow.update(sim.parts, q_in, 1e-3)
     P = sim.parts
-    # the outflow columns carry q_in + sqrt(g d) (eta - d), row by row
+    # the outflow columns carry q_in + sqrt(g d) (eta - D), row by row
     out = P.kind == OUTFLOW
     assert out.any()
-    expect = q_in + math.sqrt(c.fluid.gravity * c.flow.depth) * dz
     assert abs(_prescribed_discharge(sim, c) - expect) < 1e-3 * q_in
 
 def test_extrapolated_outflow_keeps_the_inflow_discharge(channel_case):
     c = channel_case(outflow={"velocity": "extrapolated"})
     sim = Simulation(c)
-    _raise_outlet(sim, 0.004)
+    _lift_outlet(sim, 0.004)
     q_in = sim.inflow.discharge(0.0)
     sim.outflow.update(sim.parts, q_in, 1e-3)
     assert abs(_prescribed_discharge(sim, c) - q_in) < 1e-3 * q_in
@@ -80,6 +82,22 @@ def test_radiating_depth_is_low_passed_over_the_transit_time(channel_case):
     out.update(sim.parts, q_in, 1e-3)  # the first call takes the depth as it is
     assert abs(out.eta - c.flow.depth) < 1e-9
     assert abs(out.tau - out.window / math.sqrt(abs(c.gvec[1]) * c.flow.depth)) < 1e-12
-    _raise_outlet(sim, 0.004)
+    _lift_outlet(sim, 0.004)
     out.update(sim.parts, q_in, 1e-3)
     assert abs((out.eta - c.flow.depth) - 0.004 * 1e-3 / out.tau) < 1e-9
+
+
+def test_the_radiating_outflow_holds_the_tailwater_level_it_is_given(channel_case):
+    """outflow.level 1 cm above the uniform flow's: on the initial water the outflow
+    drains less than the inflow feeds, by sqrt(g d) x 1 cm, until the level stands there."""
+    c = channel_case(outflow={"velocity": "radiating", "level": 0.11})
+    sim = Simulation(c)
+    q_in = sim.inflow.discharge(0.0)
+    expect = q_in - math.sqrt(abs(c.gvec[1]) * c.flow.depth) * 0.01
+    assert abs(sim.outflow.target_discharge(sim.parts, q_in, 1e-3) - expect) < 1e-9
+
+
+def test_a_tailwater_below_the_bed_is_refused(channel_case):
+    from sphflume.case import CaseError
+    with pytest.raises(CaseError, match="outflow.level"):
+        channel_case(outflow={"level": -0.01})

@@ -26,7 +26,7 @@ class FrozenOutflow(Outflow):
     def __init__(self, case, geometry):
         self.x_out = geometry.x_out
         self.x_del = self.x_out + case.outflow.buffer
-        self.dx, self.h, self.depth = case.numerics.dx, case.h, case.flow.depth
+        self.dx, self.h = case.numerics.dx, case.h
         self.yb = float(geometry.bed_height(self.x_out))
         self.deleted = 0
 
@@ -93,8 +93,9 @@ class ExtrapolatedOutflow(FrozenOutflow):
 
 class RadiatingOutflow(ExtrapolatedOutflow):
     """outflow.velocity = 'radiating': the extrapolated rows scaled to the discharge
-    q_in + sqrt(g d) (eta - d), eta the depth just upstream (Sommerfeld's condition for
-    the long wave: its flux perturbation is c eta'), so that long waves leave the flume."""
+    q_in + sqrt(g d) (eta - D), eta the depth just upstream and D = outflow.level - bed
+    the tailwater depth (Sommerfeld's condition for the long wave: its flux perturbation
+    is c eta'), so that long waves leave the flume and the water stands at the level."""
 
     def __init__(self, case, geometry):
         super().__init__(case, geometry)
@@ -106,6 +107,7 @@ class RadiatingOutflow(ExtrapolatedOutflow):
         # (measured: 2% rms, 8.5% max of q a step at dx = 0.01)
         self.tau = self.window / self.c_wave
         self.eta = None
+        self.tailwater = case.outflow.level - self.yb  # the depth the outflow holds
 
     def outlet_depth(self, parts):
         """Depth just upstream of x_out: the mean over columns of width dx (within
@@ -115,7 +117,7 @@ class RadiatingOutflow(ExtrapolatedOutflow):
         x0 = self.x_out - self.window
         sel = (parts.kind == FLUID) & (x > x0) & (x <= self.x_out)
         if not sel.any():
-            return self.depth
+            return self.tailwater
         col = np.floor((x[sel] - x0) / self.dx).astype(int)
         top = np.full(col.max() + 1, -np.inf)
         np.maximum.at(top, col, y[sel])
@@ -128,7 +130,7 @@ class RadiatingOutflow(ExtrapolatedOutflow):
             self.eta = eta
         else:
             self.eta += min(1.0, dt / self.tau) * (eta - self.eta)
-        return q_in + self.c_wave * (self.eta - self.depth)
+        return q_in + self.c_wave * (self.eta - self.tailwater)
 
     def state(self):
         return dict(deleted=self.deleted, eta=self.eta)

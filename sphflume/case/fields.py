@@ -246,8 +246,13 @@ class OutflowSection:
                       "'extrapolated' (row-wise zero gradient from the fluid upstream, no row "
                       "running backwards, scaled to the inflow discharge; a long wave reflects "
                       "from it as from a wall) or "
-                      "'radiating' (the same shape, discharge q_in + sqrt(g d) (eta - d) from the "
-                      "depth eta just upstream, so that long waves leave the flume)")
+                      "'radiating' (the same shape, discharge q_in + sqrt(g d) (eta - "
+                      "level) from the depth eta just upstream, so that long waves leave the "
+                      "flume and the water stands at outflow.level there)")
+    level: float | None = F(None, "elevation (flume frame) of the tailwater surface the "
+                            "'radiating' outflow holds just upstream of x_out, as a flume's "
+                            "tailgate sets it; default: the uniform flow's, the bed at x_out "
+                            "plus flow.depth", "m")
 
 
 @dataclass(frozen=True)

@@ -278,6 +278,21 @@ def _bed_polyline(c, length):
                             f"below the inflow's water surface {top:g} m")
 
 
+def _tailwater(c, length):
+    """outflow.level: given (above the bed at x_out and below the walls' top), or the
+    uniform flow's, the bed at x_out plus flow.depth."""
+    bed = c.flume.bed or [[0.0, 0.0], [length, 0.0]]
+    y_out = float(np.interp(length, [p[0] for p in bed], [p[1] for p in bed]))
+    level = c.outflow.level
+    if level is None:
+        return y_out + c.flow.depth
+    top = bed[0][1] + c.flume.height
+    if not y_out < level < top:
+        raise CaseError("outflow.level", level, f"must lie above the bed at the outflow "
+                        f"(y = {y_out:g} m) and below the walls' top ({top:g} m)")
+    return float(level)
+
+
 def _within_limits(section, name, value, what):
     """A derived value checked against the limits of its field, named as derived."""
     f = next(f for f in dataclasses.fields(SECTIONS[section]) if f.name == name)
@@ -321,6 +336,7 @@ def resolve(c):
     buffer = c.outflow.buffer if c.outflow.buffer is not None else 3 * c.h
     if buffer <= 2 * c.h:
         raise CaseError("outflow.buffer", buffer, f"must be longer than 2 h = {2 * c.h:g} m")
+    level = _tailwater(c, length)
     fsd = c.pressure.fs_interior_divergence
     if fsd is None:
         fsd = 1.8 if c.bed.treatment == "mirror" else 3.0
@@ -332,7 +348,7 @@ def resolve(c):
         flume=dataclasses.replace(c.flume, length=float(length)),
         flow=dataclasses.replace(c.flow, feed_velocity=float(u)),
         output=dataclasses.replace(c.output, **out),
-        outflow=dataclasses.replace(c.outflow, buffer=float(buffer)),
+        outflow=dataclasses.replace(c.outflow, buffer=float(buffer), level=level),
         numerics=dataclasses.replace(c.numerics, surface_filter_components=comps),
         pressure=dataclasses.replace(c.pressure, fs_interior_divergence=float(fsd)),
         remarks=tuple(remarks),
