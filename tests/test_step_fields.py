@@ -1,4 +1,4 @@
-"""neighbourhood: the step's fields at r_t (density, free surface, dry walls)."""
+"""step_fields: the step's fields at r_t (density, free surface, dry walls)."""
 
 import numpy as np
 
