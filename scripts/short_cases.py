@@ -21,10 +21,11 @@ def short_overrides(case):
     """A coarse version of a case: 8 particles over the depth, a 1-m flume (unless
     its bed is a polyline)."""
     from sphflume.case import load
+    from sphflume.flume import FLUMES
     c = load(case)
     dx = c.flow.depth / 8
     over = [f"numerics.dx={dx}", "output.vtu=false"]
-    if c.flume.type == "channel" and not c.flume.bed:  # a bed polyline keeps its flume
+    if FLUMES[c.flume.type].flowing and not c.flume.bed:  # a bed polyline keeps its flume
         over += ["flume.length=1.0", "output.section=0.6"]
     return over
 
