@@ -35,7 +35,7 @@ def png_bytes(fig, dpi=100):
 
 def _subplots(nrows=1, ncols=1, figsize=(5, 5), layout=None, **kw):
     """A Figure of its own (matplotlib's object interface: no pyplot, so no backend is
-    chosen for a user's session and no figure is left open) and its axes."""
+    chosen for a user's notebook or shell and no figure is left open) and its axes."""
     fig = Figure(figsize=figsize, layout=layout)
     return fig, fig.subplots(nrows, ncols, **kw)
 

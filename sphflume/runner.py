@@ -110,7 +110,7 @@ class Runner:
     into every checkpoint."""
 
     def __init__(self, case, out, clock, warnings=()):
-        """clock: the CompileClock of this session; warnings: what is said of the case."""
+        """clock: the CompileClock of this start (or resume); warnings: what is said of the case."""
         self.case, self.out, self.clock, self.warnings = case, out, clock, list(warnings)
         self.sim = Simulation(case)
         sim = self.sim
@@ -131,7 +131,7 @@ class Runner:
                 log.line(f"warning: {p}; resuming from {path.name} (t = {self.sim.t:.6g} s)",
                          echo=True)
             self.st["resumed"] += 1
-            # compilation of the earlier sessions; this one's comes from the clock
+            # compilation before this resume; this start's comes from the clock
             self.st["compile_before"] = self.st.get("compile_s", 0.0)
             self.sampler.restore(self.st["sampler"])
         elif restart is not None:
@@ -143,7 +143,7 @@ class Runner:
         return self.st["wall_before"] + time.perf_counter() - self.t0
 
     def compiled(self):
-        """Seconds of the run's wall time that numba spent compiling (all sessions)."""
+        """Seconds of the run's wall time that numba spent compiling (every start and resume of it)."""
         return self.st.get("compile_before", 0.0) + self.clock.seconds
 
     def record(self):
