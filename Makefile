@@ -39,7 +39,7 @@ DEV := cases/laminar-d020-developed.toml
 paper: $(VENV)/.installed
 	$(BIN)/sphflume study sweep --table cases/paper.csv --out results/paper
 	$(BIN)/sphflume study convergence $(DEV) --dx 0.01 0.005 0.0025 --out results/paper-dx
-	$(BIN)/sphflume study convergence $(DEV) --dt 4e-4 2e-4 1e-4 --set run.t_end=14 \
+	$(BIN)/sphflume study convergence $(DEV) --dt 4e-4 2e-4 1e-4 --set run.t_end=22 \
 	  --set output.average_window=1.5 \
 	  --restart-from results/paper-dx/dx0.005/checkpoint.npz --out results/paper-dt
 	$(BIN)/sphflume report results/paper results/paper-dx results/paper-dt --out results/report

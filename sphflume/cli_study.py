@@ -9,6 +9,7 @@ import sys
 from pathlib import Path
 
 from .case import CaseError
+from .post.convergence import cr_text
 from .report.render import write_report
 from .study import StudyError
 from .study.engine import dask_missing
@@ -119,9 +120,10 @@ def study(args):
               file=sys.stderr)
     if "convergence" in record:
         c = record["convergence"]
-        print(f"sphflume study: CR = {c['CR']:.3f} in {c['parameter']} (eq. 22), E = "
-              + ", ".join(f"{e:.3e}" for e in c["E"]) + f" m/s; {out}/convergence.json, "
-              "convergence.png")
+        noise = ", ".join("?" if n is None else f"{n:.1e}" for n in c.get("noise", []))
+        print(f"sphflume study: CR = {cr_text(c, 3)} in {c['parameter']} (eq. 22), E = "
+              + ", ".join(f"{e:.3e}" for e in c["E"]) + f" m/s (noise {noise}); "
+              f"{out}/convergence.json, convergence.png")
     return 3 if bad else 0
 
 

@@ -13,6 +13,7 @@ from matplotlib.patches import Polygon
 from matplotlib.ticker import MaxNLocator
 
 from .io.output import atomic_write
+from .post.convergence import cr_text
 from .particles import FLUID, INLET, OUTFLOW
 
 FIELDS = {"speed": ("speed (m/s)", lambda P: np.hypot(*P.vel.T)),
@@ -297,7 +298,7 @@ def convergence_figure(conv):
         ax.plot(ui, y, "o-", ms=3, lw=0.8, label=f"{sym} = {r['value']:g} {unit}")
     ax.set_xlabel("u (m/s)")
     ax.set_ylabel("y (m)")
-    ax.set_title(f"(a) profiles, CR = {conv['CR']:.2f}", fontsize=9)
+    ax.set_title(f"(a) profiles, CR = {cr_text(conv)}", fontsize=9)
     ax.legend(fontsize=7)
     ax = axes[1]
     diffs, k = _scaled([u[i] - u[i + 1] for i in range(len(u) - 1)])

@@ -86,3 +86,72 @@ def test_richardson_only_where_the_runs_converge_monotonically():
     c = convergence.study_order("numerics.dx", dxs, tables, d, ["a", "b", "c"])
     assert c["monotone_points"] == 39 and c["monotone"][10] is False
     assert c["u_richardson_m_per_s"][10] is None and c["norm"] == "RMS over the points"
+
+
+def _tables_with_noise(dxs, y, law, error, noise):
+    import pandas as pd
+    return [pd.DataFrame({"y_m": y, "u_m_per_s": law + error(dx), "u_ref_m_per_s": law,
+                          "u_noise_m_per_s": np.full(y.size, noise)}) for dx in dxs]
+
+
+def test_a_cr_from_differences_within_the_noise_is_unresolved():
+    """E = RMS difference; its noise from two runs with mean noise n at every point is
+    sqrt(2) n. A series whose finer E is within twice that is 'unresolved' (its CR kept
+    as CR_measured); the same series with a tenth of the noise gives its order."""
+    d, dxs = 0.2, [4e-4, 2e-4, 1e-4]
+    y = np.linspace(0.005, 0.195, 40)
+    law = laminar_profile(y, d, 0.3)
+    error = lambda h: 1.0 * h * np.ones_like(y)  # noqa: E731 - E_01 = 2e-4, E_12 = 1e-4
+    c = convergence.study_order("numerics.dt", dxs, _tables_with_noise(dxs, y, law, error, 4e-5),
+                                d, ["a", "b", "c"])
+    assert c["noise"] == pytest.approx([np.sqrt(2) * 4e-5] * 2, rel=1e-9)
+    assert c["CR"] == "unresolved" and c["CR_measured"] == pytest.approx(1.0, rel=1e-6)
+    assert convergence.cr_text(c).startswith("unresolved (1.00")
+    c = convergence.study_order("numerics.dt", dxs, _tables_with_noise(dxs, y, law, error, 4e-6),
+                                d, ["a", "b", "c"])
+    assert c["CR"] == pytest.approx(1.0, rel=1e-6) and convergence.cr_text(c) == "1.00"
+
+
+def test_profiles_without_noise_keep_their_cr():
+    """profile.csv tables without u_noise (older runs): noise None, the CR as measured."""
+    import pandas as pd
+    d, dxs = 0.2, [0.01, 0.005, 0.0025]
+    y = np.linspace(0.005, 0.195, 40)
+    law = laminar_profile(y, d, 0.3)
+    tables = [pd.DataFrame({"y_m": y, "u_m_per_s": law + dx, "u_ref_m_per_s": law}) for dx in dxs]
+    c = convergence.study_order("numerics.dx", dxs, tables, d, ["a", "b", "c"])
+    assert c["noise"] == [None, None] and c["CR"] == pytest.approx(1.0, rel=1e-6)
+
+
+def test_the_sampler_gives_the_noise_of_its_window_mean():
+    """The sampler's batch means: samples u = 0.1 + white noise of sd s over the window,
+    one per average_every (80 a 4-s window, 20 a block): its noise is the standard error
+    s / sqrt(80), the median over the 10 rows within 25% (one point's 4-block estimate
+    scatters by about 40%), and the mean is the samples' mean."""
+    from types import SimpleNamespace
+
+    from sphflume.case import load
+    from sphflume.case import shipped
+    from sphflume.geometry import build
+    from sphflume.post.sampler import BLOCKS, ProfileSampler
+    c = load(shipped.path("laminar-d020-developed"), ["output.average_window=4",
+                                                       "run.t_end=4", "numerics.dx=0.02"])
+    sampler = ProfileSampler(c, *build(c)[1:3])
+    sampler.averages = None  # only the profile here
+    ny, sd, rng = sampler.y.size, 0.01, np.random.default_rng(3)
+    draws = []
+    sampler.profile = lambda sim: draws[-1]
+    for k in range(80):
+        u = 0.1 + sd * rng.standard_normal(ny)
+        draws.append(np.column_stack([u, np.zeros(ny), np.zeros(ny)]))
+        sampler.maybe_sample(SimpleNamespace(t=k * 0.05))
+    assert sampler.n == 80 and list(sampler.block_n[:, 0]) == [80 // BLOCKS] * BLOCKS
+    noise = sampler.noise()
+    expected = sd / np.sqrt(80)
+    assert np.median(noise) == pytest.approx(expected, rel=0.25)
+    np.testing.assert_allclose(sampler.mean()[0][:, 0], np.mean([d[:, 0] for d in draws], axis=0))
+    # a checkpoint without the blocks: the noise is unknown, not zero
+    state = sampler.state()
+    del state["block_sum"], state["block_n"]
+    sampler.restore(state)
+    assert np.all(np.isnan(sampler.noise()))

@@ -113,7 +113,7 @@ def write_npz_arrays(path, **arrays):
 
 
 # the unit of every column a run's CSV files hold, written into the header as name_unit
-UNITS = {"y": "m", "u": "m_per_s", "u_ref": "m_per_s", "u_log_law": "m_per_s",
+UNITS = {"y": "m", "u": "m_per_s", "u_ref": "m_per_s", "u_noise": "m_per_s", "u_log_law": "m_per_s",
          "u_power_fit": "m_per_s", "p": "Pa", "p_ref": "Pa", "t": "s", "t0": "s", "t1": "s",
          "dt": "s", "u_bed": "m_per_s", "u_top": "m_per_s", "u_first": "m_per_s",
          "u_first_ref": "m_per_s", "u_top_ref": "m_per_s", "nu_t": "m2_per_s",

@@ -7,6 +7,8 @@ from scipy.optimize import brentq
 
 POINTS = 40  # the paper's "40 points from each subfigure"
 NORM = "RMS over the points"  # E of eqs. (22)-(27)
+NOISE_RULE = ("noise: the sampling noise of each E (batch means of 4 blocks of each run's "
+              "window); CR is 'unresolved' where the finer E <= 2 noise")
 
 
 def on_common_points(y, u, depth, n=POINTS, bottom=0.0):
@@ -62,6 +64,41 @@ def monotone(u):
     return (u0 - u1) * (u1 - u2) > 0
 
 
+def difference_noise(n_a, n_b):
+    """The sampling noise of E between two profiles whose means have noise n_a and n_b
+    at each point (independent runs): the RMS over the points of sqrt(n_a^2 + n_b^2),
+    in E's own norm. NaN if either is unknown."""
+    var = np.asarray(n_a, float) ** 2 + np.asarray(n_b, float) ** 2
+    return float(np.sqrt(np.mean(var)))
+
+
+def resolved(e_fine, noise_fine):
+    """Whether a series' finer difference stands out of its noise: E > 2 noise. A CR
+    from differences within twice their noise measures the averaging, not the order.
+    An unknown noise (NaN) leaves the CR as measured."""
+    return not (np.isfinite(noise_fine) and e_fine <= 2.0 * noise_fine)
+
+
+def cr_text(result, digits=2):
+    """A series' CR as a reader sees it: the number, or 'unresolved (X.XX within the
+    noise)' where its finer difference is within twice its noise."""
+    measured = result.get("CR_measured", result["CR"])
+    if result["CR"] == "unresolved":
+        return f"unresolved ({measured:.{digits}f} within the noise)"
+    return f"{measured:.{digits}f}"
+
+
+def _noise_on(profile, lo, hi):
+    """A profile's noise column on the common points; NaN if it has none."""
+    if "u_noise_m_per_s" not in profile or not np.all(np.isfinite(profile["u_noise_m_per_s"])):
+        return np.full(POINTS, np.nan)
+    return on_common_points(profile["y_m"], profile["u_noise_m_per_s"], hi, bottom=lo)[1]
+
+
+def _or_none(x):
+    return float(x) if np.isfinite(x) else None
+
+
 def _relative_l2(u, ref):
     return float(np.sqrt(np.sum((u - ref) ** 2) / np.sum(ref ** 2)))
 
@@ -78,14 +115,18 @@ def study_order(parameter, values, profiles, depth, names):
     hi = min(float(np.max(p["y_m"])) for p in profiles)
     on = [on_common_points(p["y_m"], p["u_m_per_s"], hi, bottom=lo) for p in profiles]
     y, u = on[0][0], [x[1] for x in on]
+    noise = [_noise_on(p, lo, hi) for p in profiles]
     law = on_common_points(profiles[-1]["y_m"], profiles[-1]["u_ref_m_per_s"], hi,
                            bottom=lo)[1]
+    e_noise = [difference_noise(a, b) for a, b in zip(noise, noise[1:])]
     triples = []
     for i in range(len(values) - 2):
         cr, e01, e12 = order(values[i:i + 3], u[i:i + 3])
-        triples.append(dict(values=list(map(float, values[i:i + 3])), CR=cr, E_coarse=e01,
-                            E_fine=e12))
-    cr = triples[-1]["CR"]
+        triples.append(dict(values=list(map(float, values[i:i + 3])),
+                            CR=cr if resolved(e12, e_noise[i + 1]) else "unresolved",
+                            CR_measured=cr, E_coarse=e01, E_fine=e12,
+                            noise_coarse=_or_none(e_noise[i]), noise_fine=_or_none(e_noise[i + 1])))
+    cr = triples[-1]["CR_measured"]
     extrapolated = richardson(values[-3:], u[-3:], cr) if np.isfinite(cr) and cr > 0 else None
     mono = monotone(u[-3:])
     if extrapolated is not None:  # the limit is estimated where the runs converge monotonically
@@ -95,9 +136,10 @@ def study_order(parameter, values, profiles, depth, names):
                                    if extrapolated is not None and mono.any() else None))
             for n, h, ui in zip(names, values, u)]
     return dict(parameter=parameter, points=int(y.size), depth_m=float(depth),
-                y_range_m=[lo, hi], CR=cr, norm=NORM,
+                y_range_m=[lo, hi], CR=triples[-1]["CR"], CR_measured=cr, norm=NORM,
                 monotone_points=int(mono.sum()), monotone=mono.tolist(),
                 E=[t["E_coarse"] for t in triples] + [triples[-1]["E_fine"]],
+                noise=[_or_none(n) for n in e_noise], noise_rule=NOISE_RULE,
                 triples=triples, runs=runs, y_m=y.tolist(), u_m_per_s=[x.tolist() for x in u],
                 u_law_m_per_s=law.tolist(),
                 u_richardson_m_per_s=([None if not np.isfinite(v) else float(v)

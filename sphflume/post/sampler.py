@@ -9,10 +9,16 @@ from .averages import Averages
 from .interpolation import interpolate
 from .profiles import power_law_amplitude, profile_points
 
+# the averaging window is cut into this many consecutive blocks; the scatter of their
+# means is the window mean's sampling noise (the batch-means estimate of its standard
+# error: blocks long against the flow's correlation time count as independent)
+BLOCKS = 4
+
 
 class ProfileSampler:
     """Time average of the velocity profile at x = section (MLS kernel interpolation
-    of the fluid velocity at the particle-row heights), over the final window."""
+    of the fluid velocity at the particle-row heights), over the final window, and the
+    noise of that average (`noise`)."""
 
     def __init__(self, case, geometry, flume):
         self.case = case
@@ -28,6 +34,8 @@ class ProfileSampler:
         self.sum = np.zeros((self.y.size, 2))
         self.sum_p = np.zeros(self.y.size)
         self.n = 0
+        self.block_sum = np.zeros((BLOCKS, self.y.size))
+        self.block_n = np.zeros((BLOCKS, self.y.size))
 
     def profile(self, sim):
         """Instantaneous (u, v, p) at the sample points."""
@@ -52,6 +60,9 @@ class ProfileSampler:
             self.sum[ok] += res[ok, :2]
             self.sum_p[ok] += res[ok, 2]
             self.n += 1
+            k = self._block(sim.t)
+            self.block_sum[k, ok] += res[ok, 0]
+            self.block_n[k, ok] += 1
             self.next_t = sim.t + self.case.output.average_every
             if self.averages is not None:
                 P = sim.parts
@@ -59,9 +70,15 @@ class ProfileSampler:
                 self.averages.add(P.kind, P.pos, lambda pts: self.interpolate(
                     P.kind, P.pos, P.rho, fields, pts))
 
+    def _block(self, t):
+        """The block of the window that time t falls in."""
+        length = self.case.output.average_window / BLOCKS
+        return min(max(int((t - self.t_start) / length), 0), BLOCKS - 1) if length > 0 else 0
+
     def state(self):
         """The accumulators, for a checkpoint (JSON: floats round-trip exactly)."""
         return dict(sum=self.sum.tolist(), sum_p=self.sum_p.tolist(), n=self.n,
+                    block_sum=self.block_sum.tolist(), block_n=self.block_n.tolist(),
                     next_t=self.next_t, t_start=self.t_start,
                     averages=self.averages.state() if self.averages is not None else None)
 
@@ -70,6 +87,10 @@ class ProfileSampler:
             return  # run.t_end was extended: the window moved, start its average afresh
         self.sum, self.sum_p = np.array(s["sum"]), np.array(s["sum_p"])
         self.n, self.next_t = s["n"], s["next_t"]
+        if "block_sum" in s:
+            self.block_sum, self.block_n = np.array(s["block_sum"]), np.array(s["block_n"])
+        else:  # a checkpoint without the blocks: the window's noise is unknown
+            self.block_n[:] = np.nan
         if self.averages is not None and s.get("averages") is not None:
             self.averages.restore(s["averages"])
 
@@ -77,6 +98,17 @@ class ProfileSampler:
         if self.n == 0:
             return None
         return self.sum / self.n, self.sum_p / self.n
+
+    def noise(self):
+        """The sampling noise of the mean u at each point (m/s): the standard deviation
+        of the BLOCKS block means over sqrt(BLOCKS). NaN where a block holds no sample
+        (a window shorter than BLOCKS samples, or one resumed from a checkpoint that
+        kept no blocks)."""
+        with np.errstate(invalid="ignore", divide="ignore"):
+            means = self.block_sum / self.block_n
+        full = np.all(self.block_n > 0, axis=0)
+        sd = np.std(np.where(full, means, 0.0), axis=0, ddof=1)
+        return np.where(full, sd / np.sqrt(BLOCKS), np.nan)
 
 
 def reference_profile(case, y, depth, u):

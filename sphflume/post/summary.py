@@ -82,6 +82,7 @@ def _channel_section(case, sim, sampler, out, uv, pm):
         plots = {law: u_log,
                  f"eq. (21) fitted, m = {m:.2f}": u_fit}
         title += f", m = {m:.2f}"
+    extra["u_noise"] = sampler.noise()
     output.write_profile_csv(out / "profile.csv", y, u, u_ref, extra)
     figures.save(figures.profile_figure(y, u, u_ref, title, plots,
                                         "eq. (21), m = 6" if case.turbulent else "eq. (20)",

@@ -266,8 +266,13 @@ def _convergence_blocks(d, cv):
     c = cv.data
     said = paper.order(c["parameter"], c.get("turbulent"))
     rows = [("CR, eq. (24)/(27)", cv.num("CR"), f"{said}" if said else "")]
+    if c["CR"] == "unresolved":  # the order solved all the same, marked as noise
+        rows.append(("CR from differences within twice their noise", cv.num("CR_measured"), ""))
     for i in range(len(c["E"])):
         rows.append((f"E between runs {i + 1} and {i + 2} (m/s)", cv.num(f"E.{i}"), ""))
+        n = cv.num(f"noise.{i}")
+        if n is not None:
+            rows.append(("its sampling noise (m/s)", n, ""))
     for i, r in enumerate(c["runs"]):
         rows.append((f"{r['name']}: L2 against {c.get('law')}", cv.num(f"runs.{i}.l2_vs_law"), ""))
         n = cv.num(f"runs.{i}.l2_vs_richardson")

@@ -10,7 +10,7 @@ from ..post.convergence import study_order
 
 def write_convergence(out, runs, plan):
     """convergence.json and convergence.png of the finished series `runs` in `out`;
-    returns the record's short form (parameter, values, CR, E)."""
+    returns the record's short form (parameter, values, CR, E and its noise)."""
     key = "numerics.dx" if plan.get("dx") else "numerics.dt"
     profiles = [pd.read_csv(out / r.name / "profile.csv") for r in runs]
     values = [r.fields[key] for r in runs]
@@ -20,4 +20,5 @@ def write_convergence(out, runs, plan):
                   law="eq. (21) with m = 6" if case.turbulent else "eq. (20)")
     output.write_json(out / "convergence.json", result)
     save(convergence_figure(result), out / "convergence.png")
-    return dict(parameter=key, values=values, CR=result["CR"], E=result["E"])
+    return dict(parameter=key, values=values, CR=result["CR"], CR_measured=result["CR_measured"],
+                E=result["E"], noise=result["noise"])
