@@ -124,10 +124,11 @@ def test_profiles_without_noise_keep_their_cr():
 
 
 def test_the_sampler_gives_the_noise_of_its_window_mean():
-    """The sampler's batch means: samples u = 0.1 + white noise of sd s over the window,
-    one per average_every (80 a 4-s window, 20 a block): its noise is the standard error
-    s / sqrt(80), the median over the 10 rows within 25% (one point's 4-block estimate
-    scatters by about 40%), and the mean is the samples' mean."""
+    """The sampler's batch means: samples u = 0.1 + a drift + white noise of sd s over
+    the window, one per average_every (80 a 4-s window, 10 a block): its noise is the
+    standard error s / sqrt(80), the median over the 10 rows within 25% (one point's
+    8-block estimate scatters by about 30%), whatever the drift (a flow still
+    developing); the mean is the samples' mean."""
     from types import SimpleNamespace
 
     from sphflume.case import load
@@ -142,7 +143,7 @@ def test_the_sampler_gives_the_noise_of_its_window_mean():
     draws = []
     sampler.profile = lambda sim: draws[-1]
     for k in range(80):
-        u = 0.1 + sd * rng.standard_normal(ny)
+        u = 0.1 + 0.5 * k * 0.05 * np.linspace(0, 1, ny) + sd * rng.standard_normal(ny)
         draws.append(np.column_stack([u, np.zeros(ny), np.zeros(ny)]))
         sampler.maybe_sample(SimpleNamespace(t=k * 0.05))
     assert sampler.n == 80 and list(sampler.block_n[:, 0]) == [80 // BLOCKS] * BLOCKS

@@ -10,9 +10,11 @@ from .interpolation import interpolate
 from .profiles import power_law_amplitude, profile_points
 
 # the averaging window is cut into this many consecutive blocks; the scatter of their
-# means is the window mean's sampling noise (the batch-means estimate of its standard
-# error: blocks long against the flow's correlation time count as independent)
-BLOCKS = 4
+# means about a straight line in time is the window mean's sampling noise (the batch-means
+# estimate of its standard error: blocks long against the flow's correlation time count
+# as independent; the line keeps a flow that still develops, as after a start, from
+# counting its own change as noise)
+BLOCKS = 8
 
 
 class ProfileSampler:
@@ -87,9 +89,9 @@ class ProfileSampler:
             return  # run.t_end was extended: the window moved, start its average afresh
         self.sum, self.sum_p = np.array(s["sum"]), np.array(s["sum_p"])
         self.n, self.next_t = s["n"], s["next_t"]
-        if "block_sum" in s:
+        if np.shape(s.get("block_n")) == self.block_n.shape:
             self.block_sum, self.block_n = np.array(s["block_sum"]), np.array(s["block_n"])
-        else:  # a checkpoint without the blocks: the window's noise is unknown
+        else:  # a checkpoint without these blocks: the window's noise is unknown
             self.block_n[:] = np.nan
         if self.averages is not None and s.get("averages") is not None:
             self.averages.restore(s["averages"])
@@ -100,15 +102,20 @@ class ProfileSampler:
         return self.sum / self.n, self.sum_p / self.n
 
     def noise(self):
-        """The sampling noise of the mean u at each point (m/s): the standard deviation
-        of the BLOCKS block means over sqrt(BLOCKS). NaN where a block holds no sample
-        (a window shorter than BLOCKS samples, or one resumed from a checkpoint that
-        kept no blocks)."""
+        """The sampling noise of the mean u at each point (m/s): the scatter of the
+        BLOCKS block means about their least-squares line in time (BLOCKS - 2 degrees
+        of freedom) over sqrt(BLOCKS). NaN where a block holds no sample (a window
+        shorter than BLOCKS samples, or one resumed from a checkpoint that kept no
+        blocks)."""
         with np.errstate(invalid="ignore", divide="ignore"):
             means = self.block_sum / self.block_n
         full = np.all(self.block_n > 0, axis=0)
-        sd = np.std(np.where(full, means, 0.0), axis=0, ddof=1)
-        return np.where(full, sd / np.sqrt(BLOCKS), np.nan)
+        t = np.arange(BLOCKS, dtype=float)
+        line = np.polynomial.polynomial.polyfit(t, np.where(full, means, 0.0), 1)
+        fitted = line[0][None, :] + line[1][None, :] * t[:, None]
+        scatter = np.sqrt(np.sum((np.where(full, means, 0.0) - fitted) ** 2, axis=0)
+                          / (BLOCKS - 2))
+        return np.where(full, scatter / np.sqrt(BLOCKS), np.nan)
 
 
 def reference_profile(case, y, depth, u):
