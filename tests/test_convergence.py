@@ -128,13 +128,16 @@ def test_the_sampler_gives_the_noise_of_its_window_mean():
     the window, one per average_every (80 a 4-s window, 10 a block): its noise is the
     standard error s / sqrt(80), the median over the 10 rows within 25% (one point's
     8-block estimate scatters by about 30%), whatever the drift (a flow still
-    developing); the mean is the samples' mean."""
+    developing); the mean is the samples' mean. The section's depth and discharge come
+    from the particles in a 4-dx slab: a lattice 0.2 m deep at 0.3 m/s gives 0.2 m and
+    0.06 m^2/s with no noise."""
     from types import SimpleNamespace
 
     from sphflume.case import load
     from sphflume.case import shipped
     from sphflume.geometry import build
-    from sphflume.post.sampler import BLOCKS, ProfileSampler
+    from sphflume.post.batch_means import BLOCKS
+    from sphflume.post.sampler import ProfileSampler
     c = load(shipped.path("laminar-d020-developed"), ["output.average_window=4",
                                                        "run.t_end=4", "numerics.dx=0.02"])
     sampler = ProfileSampler(c, *build(c)[1:3])
@@ -142,17 +145,27 @@ def test_the_sampler_gives_the_noise_of_its_window_mean():
     ny, sd, rng = sampler.y.size, 0.01, np.random.default_rng(3)
     draws = []
     sampler.profile = lambda sim: draws[-1]
+    from sphflume.particles import FLUID
+    dx = c.numerics.dx
+    gx, gy = np.meshgrid(np.arange(0.7 + dx / 2, 0.9, dx), np.arange(dx / 2, 0.2, dx))
+    pos = np.column_stack([gx.ravel(), gy.ravel()])
+    n = len(pos)
+    parts = SimpleNamespace(kind=np.full(n, FLUID), pos=pos, rho=np.full(n, c.fluid.rho0),
+                            vel=np.column_stack([np.full(n, 0.3), np.zeros(n)]))
     for k in range(80):
         u = 0.1 + 0.5 * k * 0.05 * np.linspace(0, 1, ny) + sd * rng.standard_normal(ny)
         draws.append(np.column_stack([u, np.zeros(ny), np.zeros(ny)]))
-        sampler.maybe_sample(SimpleNamespace(t=k * 0.05))
-    assert sampler.n == 80 and list(sampler.block_n[:, 0]) == [80 // BLOCKS] * BLOCKS
+        sampler.maybe_sample(SimpleNamespace(t=k * 0.05, parts=parts))
+    b = sampler.section_balance()
+    assert b["depth"] == pytest.approx(0.2, rel=1e-12) and b["q"] == pytest.approx(0.06, rel=1e-12)
+    assert b["depth_noise"] == pytest.approx(0.0, abs=1e-15)
+    assert sampler.n == 80 and list(sampler.u_batches.n[:, 0]) == [80 // BLOCKS] * BLOCKS
     noise = sampler.noise()
     expected = sd / np.sqrt(80)
     assert np.median(noise) == pytest.approx(expected, rel=0.25)
     np.testing.assert_allclose(sampler.mean()[0][:, 0], np.mean([d[:, 0] for d in draws], axis=0))
     # a checkpoint without the blocks: the noise is unknown, not zero
     state = sampler.state()
-    del state["block_sum"], state["block_n"]
+    del state["u_batches"]
     sampler.restore(state)
     assert np.all(np.isnan(sampler.noise()))

@@ -6,15 +6,10 @@ import numpy as np
 from ..hydraulics import laminar_profile, power_law_profile
 from ..particles import FLUID, OUTFLOW
 from .averages import Averages
+from .batch_means import BatchMeans
 from .interpolation import interpolate
 from .profiles import power_law_amplitude, profile_points
 
-# the averaging window is cut into this many consecutive blocks; the scatter of their
-# means about a straight line in time is the window mean's sampling noise (the batch-means
-# estimate of its standard error: blocks long against the flow's correlation time count
-# as independent; the line keeps a flow that still develops, as after a start, from
-# counting its own change as noise)
-BLOCKS = 8
 
 
 class ProfileSampler:
@@ -36,8 +31,12 @@ class ProfileSampler:
         self.sum = np.zeros((self.y.size, 2))
         self.sum_p = np.zeros(self.y.size)
         self.n = 0
-        self.block_sum = np.zeros((BLOCKS, self.y.size))
-        self.block_n = np.zeros((BLOCKS, self.y.size))
+        window = case.output.average_window
+        self.u_batches = BatchMeans(self.t_start, window, self.y.size)
+        # the section's depth (the water's area over a slab 4 dx wide, over its width) and
+        # discharge q = sum V u / width: from the particles, no interpolation
+        self.slab = case.output.section + 2 * dx * np.array([-1.0, 1.0])
+        self.balance = BatchMeans(self.t_start, window, 2)
 
     def profile(self, sim):
         """Instantaneous (u, v, p) at the sample points."""
@@ -62,9 +61,8 @@ class ProfileSampler:
             self.sum[ok] += res[ok, :2]
             self.sum_p[ok] += res[ok, 2]
             self.n += 1
-            k = self._block(sim.t)
-            self.block_sum[k, ok] += res[ok, 0]
-            self.block_n[k, ok] += 1
+            self.u_batches.add(sim.t, res[:, 0], ok)
+            self.balance.add(sim.t, self.depth_and_discharge(sim.parts))
             self.next_t = sim.t + self.case.output.average_every
             if self.averages is not None:
                 P = sim.parts
@@ -72,15 +70,21 @@ class ProfileSampler:
                 self.averages.add(P.kind, P.pos, lambda pts: self.interpolate(
                     P.kind, P.pos, P.rho, fields, pts))
 
-    def _block(self, t):
-        """The block of the window that time t falls in."""
-        length = self.case.output.average_window / BLOCKS
-        return min(max(int((t - self.t_start) / length), 0), BLOCKS - 1) if length > 0 else 0
+    def depth_and_discharge(self, P):
+        """(depth, q) at the section now: the flow particles' volume in the slab over its
+        width (the water stands on the bed: its mean depth there) and sum V u over the
+        width."""
+        flow = (P.kind == FLUID) | (P.kind == OUTFLOW)
+        x = P.pos[:, 0]
+        inside = flow & (x >= self.slab[0]) & (x < self.slab[1])
+        vol = self.case.m / P.rho[inside]
+        width = self.slab[1] - self.slab[0]
+        return np.array([vol.sum() / width, (vol * P.vel[inside, 0]).sum() / width])
 
     def state(self):
         """The accumulators, for a checkpoint (JSON: floats round-trip exactly)."""
         return dict(sum=self.sum.tolist(), sum_p=self.sum_p.tolist(), n=self.n,
-                    block_sum=self.block_sum.tolist(), block_n=self.block_n.tolist(),
+                    u_batches=self.u_batches.state(), balance=self.balance.state(),
                     next_t=self.next_t, t_start=self.t_start,
                     averages=self.averages.state() if self.averages is not None else None)
 
@@ -89,10 +93,8 @@ class ProfileSampler:
             return  # run.t_end was extended: the window moved, start its average afresh
         self.sum, self.sum_p = np.array(s["sum"]), np.array(s["sum_p"])
         self.n, self.next_t = s["n"], s["next_t"]
-        if np.shape(s.get("block_n")) == self.block_n.shape:
-            self.block_sum, self.block_n = np.array(s["block_sum"]), np.array(s["block_n"])
-        else:  # a checkpoint without these blocks: the window's noise is unknown
-            self.block_n[:] = np.nan
+        self.u_batches.restore(s.get("u_batches"))
+        self.balance.restore(s.get("balance"))
         if self.averages is not None and s.get("averages") is not None:
             self.averages.restore(s["averages"])
 
@@ -102,20 +104,14 @@ class ProfileSampler:
         return self.sum / self.n, self.sum_p / self.n
 
     def noise(self):
-        """The sampling noise of the mean u at each point (m/s): the scatter of the
-        BLOCKS block means about their least-squares line in time (BLOCKS - 2 degrees
-        of freedom) over sqrt(BLOCKS). NaN where a block holds no sample (a window
-        shorter than BLOCKS samples, or one resumed from a checkpoint that kept no
-        blocks)."""
-        with np.errstate(invalid="ignore", divide="ignore"):
-            means = self.block_sum / self.block_n
-        full = np.all(self.block_n > 0, axis=0)
-        t = np.arange(BLOCKS, dtype=float)
-        line = np.polynomial.polynomial.polyfit(t, np.where(full, means, 0.0), 1)
-        fitted = line[0][None, :] + line[1][None, :] * t[:, None]
-        scatter = np.sqrt(np.sum((np.where(full, means, 0.0) - fitted) ** 2, axis=0)
-                          / (BLOCKS - 2))
-        return np.where(full, scatter / np.sqrt(BLOCKS), np.nan)
+        """The sampling noise of the mean u at each point (m/s, batch_means)."""
+        return self.u_batches.noise()
+
+    def section_balance(self):
+        """The window's mean depth (m) and discharge (m^2/s) at the section with their
+        noise: dict(depth, depth_noise, q, q_noise)."""
+        (depth, q), (nd, nq) = self.balance.mean(), self.balance.noise()
+        return dict(depth=float(depth), depth_noise=float(nd), q=float(q), q_noise=float(nq))
 
 
 def reference_profile(case, y, depth, u):

@@ -62,6 +62,7 @@ def _channel_section(case, sim, sampler, out, uv, pm):
     u_ref = reference_profile(case, y, depth, u)
     s.update(profile_section_x_m=case.output.section, profile_samples=sampler.n,
              near_bed_u_m_per_s=float(u[0]), near_bed_u_ref_m_per_s=float(u_ref[0]))
+    s.update(_section_balance(case, sampler))
     t1 = sim.t
     title = (f"{case.case.name}: x = {case.output.section:.2f} m, averaged over "
              f"t = {sampler.t_start:.3g}-{t1:.3g} s")
@@ -94,6 +95,21 @@ def _channel_section(case, sim, sampler, out, uv, pm):
         except ValueError:  # no snapshot in the window: no budget
             pass
     return s
+
+
+def _section_balance(case, sampler):
+    """The section's time-averaged depth and discharge (from the particles in a slab
+    4 dx wide) with their sampling noise, against the case's depth and the feed."""
+    b = sampler.section_balance()
+    q_feed = case.flow.feed_velocity * case.flow.depth
+
+    def r(v, digits=7):
+        return round(v, digits) if np.isfinite(v) else None
+    return dict(section_depth_m=r(b["depth"]), section_depth_noise_m=r(b["depth_noise"], 9),
+                section_depth_minus_d_mm=r(1e3 * (b["depth"] - case.flow.depth), 4),
+                section_discharge_m2_per_s=r(b["q"]), section_discharge_noise_m2_per_s=r(
+                    b["q_noise"], 9),
+                section_discharge_over_feed=r(b["q"] / q_feed, 5) if q_feed > 0 else None)
 
 
 def _tank_section(case, sim, sampler, out, uv, pm):
