@@ -169,3 +169,22 @@ def test_the_sampler_gives_the_noise_of_its_window_mean():
     del state["u_batches"]
     sampler.restore(state)
     assert np.all(np.isnan(sampler.noise()))
+
+
+def test_the_normalised_series_measures_the_shape_alone():
+    """Profiles of one shape whose magnitude alone converges (u = (1 + C dx) U(y)): in
+    m/s the series has order 1; as U/U_max every difference vanishes."""
+    import pandas as pd
+
+    from sphflume.hydraulics import power_law_profile
+    d, dxs = 0.4, [0.02, 0.01, 0.005]
+    y = np.linspace(0.01, 0.39, 40)
+    law = power_law_profile(y, d, 0.6)
+    tables = [pd.DataFrame({"y_m": y, "u_m_per_s": (1 + 3 * dx) * law, "u_ref_m_per_s": law})
+              for dx in dxs]
+    assert convergence.study_order("numerics.dx", dxs, tables, d, "abc")["CR"] == pytest.approx(1.0)
+    n = convergence.normalised_order(dxs, tables)
+    assert max(n["E"]) < 1e-12
+    yc = 0.01 + (np.arange(40) + 0.5) * 0.38 / 40
+    np.testing.assert_allclose(n["u_over_u_max"][0], np.interp(yc, y, law) / law.max(),
+                               rtol=1e-12)

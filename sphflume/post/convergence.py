@@ -135,7 +135,7 @@ def study_order(parameter, values, profiles, depth, names):
                  l2_vs_richardson=(_relative_l2(ui[mono], extrapolated[mono])
                                    if extrapolated is not None and mono.any() else None))
             for n, h, ui in zip(names, values, u)]
-    return dict(parameter=parameter, points=int(y.size), depth_m=float(depth),
+    result = dict(parameter=parameter, points=int(y.size), depth_m=float(depth),
                 y_range_m=[lo, hi], CR=triples[-1]["CR"], CR_measured=cr, norm=NORM,
                 monotone_points=int(mono.sum()), monotone=mono.tolist(),
                 E=[t["E_coarse"] for t in triples] + [triples[-1]["E_fine"]],
@@ -145,3 +145,21 @@ def study_order(parameter, values, profiles, depth, names):
                 u_richardson_m_per_s=([None if not np.isfinite(v) else float(v)
                                        for v in extrapolated]
                                       if extrapolated is not None else None))
+    return result
+
+
+def normalised_order(values, profiles):
+    """E, noise and CR of the profiles as U/U_max (each run's by the largest of its own
+    mean profile), as the paper draws the turbulent series (Figs. 6,
+    7, 10): the order of the profile's shape, apart from its magnitude."""
+    scaled = []
+    for p in profiles:
+        q = p.copy()
+        top = float(np.nanmax(q["u_m_per_s"]))
+        for col in ("u_m_per_s", "u_ref_m_per_s", "u_noise_m_per_s"):
+            if col in q:
+                q[col] = q[col] / top
+        scaled.append(q)
+    r = study_order("U/U_max", values, scaled, 1.0, [str(v) for v in values])
+    return dict(CR=r["CR"], CR_measured=r["CR_measured"], E=r["E"], noise=r["noise"],
+                u_over_u_max=r["u_m_per_s"])

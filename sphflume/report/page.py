@@ -268,6 +268,8 @@ def _convergence_blocks(d, cv):
     rows = [("CR, eq. (24)/(27)", cv.num("CR"), f"{said}" if said else "")]
     if c["CR"] == "unresolved":  # the order solved all the same, marked as noise
         rows.append(("CR from differences within twice their noise", cv.num("CR_measured"), ""))
+    if "normalised" in c:  # the turbulent figures' U/U_max
+        rows.append(("CR of U/U_max", cv.num("normalised.CR"), ""))
     for i in range(len(c["E"])):
         rows.append((f"E between runs {i + 1} and {i + 2} (m/s)", cv.num(f"E.{i}"), ""))
         n = cv.num(f"noise.{i}")

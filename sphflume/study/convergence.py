@@ -5,7 +5,7 @@ import pandas as pd
 
 from ..figures import convergence_figure, save
 from ..io import output
-from ..post.convergence import study_order
+from ..post.convergence import normalised_order, study_order
 
 
 def write_convergence(out, runs, plan):
@@ -18,6 +18,8 @@ def write_convergence(out, runs, plan):
     result = study_order(key, values, profiles, case.flow.depth, [r.name for r in runs])
     result.update(case=case.case.name, turbulent=bool(case.turbulent),
                   law="eq. (21) with m = 6" if case.turbulent else "eq. (20)")
+    if case.turbulent:  # the paper's turbulent figures compare U/U_max
+        result["normalised"] = normalised_order(values, profiles)
     output.write_json(out / "convergence.json", result)
     save(convergence_figure(result), out / "convergence.png")
     return dict(parameter=key, values=values, CR=result["CR"], CR_measured=result["CR_measured"],
