@@ -1,5 +1,4 @@
-"""Uniform open-channel flow: the laminar profile eq. (20) and its start from a plug, the
-smooth-bed power law
+"""Uniform open-channel flow: the laminar profile eq. (20), the smooth-bed power law
 eq. (21), the law of the wall (smooth, rough and between), and development lengths.
 
 The law of the wall of a bed of equivalent sand roughness k_s is
@@ -20,21 +19,6 @@ def laminar_profile(y, depth, u_max):
     """Eq. (20): U / U_max = 2 [y/d - (y/d)^2 / 2], U_max = g S0 d^2 / (2 nu0)."""
     eta = np.clip(np.asarray(y) / depth, 0.0, 1.0)
     return u_max * 2.0 * (eta - 0.5 * eta ** 2)
-
-
-def laminar_startup_profile(y, depth, u_max, u0, nu, t, modes=4000):
-    """The laminar sheet's start from a plug: u(y, 0) = u0 at every depth, u = 0 at the
-    bed, du/dy = 0 at the surface, driven by g S0 = 2 nu U_max / d^2, so that
-    u -> eq. (20). With w = u - eq. (20), w_t = nu w_yy:
-    u = eq. (20) + sum_n b_n sin(l_n y) exp(-nu l_n^2 t), l_n = (2n - 1) pi / (2 d),
-    b_n = (2/d) (u0 / l_n - 2 U_max / (d^2 l_n^3)). The developing profile is what a time
-    step's error shows in (a steady profile hardly depends on dt)."""
-    y = np.clip(np.asarray(y, float), 0.0, depth)
-    lam = (2.0 * np.arange(1, modes + 1) - 1.0) * np.pi / (2.0 * depth)
-    b = (2.0 / depth) * (u0 / lam - 2.0 * u_max / (depth ** 2 * lam ** 3))
-    decay = np.exp(-nu * lam ** 2 * t)
-    w = np.sin(np.multiply.outer(y, lam)) @ (b * decay)
-    return laminar_profile(y, depth, u_max) + w
 
 
 def power_law_profile(y, depth, u_max, m=6.0):

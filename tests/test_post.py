@@ -17,30 +17,6 @@ def test_eq20_profile():
     assert abs(np.trapezoid(hydraulics.laminar_profile(yy, 0.1, 0.2), yy) / 0.1 - 0.2 * 2 / 3) < 1e-9
 
 
-def test_laminar_startup_solves_the_sheet_from_a_plug():
-    """The start-up series: u0 at t = 0 away from the bed, eq. (20) at t >> d^2/nu, and
-    u_t = nu u_yy + g S0 (g S0 = 2 nu U_max / d^2) at t = 1 s to the finite differences'
-    own error, with u = 0 at the bed and u_y = 0 at the surface."""
-    d, um, u0, nu = 0.2, 0.327, 0.218, 6e-4
-    y = np.linspace(0.0, d, 401)
-    start = hydraulics.laminar_startup_profile(y[20:], d, um, u0, nu, 0.0)
-    assert np.abs(start - u0).max() < 2e-3
-    late = hydraulics.laminar_startup_profile(y, d, um, u0, nu, 1e3)
-    np.testing.assert_allclose(late, hydraulics.laminar_profile(y, d, um), atol=1e-9)
-    t, dt, dy = 1.0, 1e-4, y[1] - y[0]
-    u = hydraulics.laminar_startup_profile(y, d, um, u0, nu, t)
-    u_t = (hydraulics.laminar_startup_profile(y, d, um, u0, nu, t + dt)
-           - hydraulics.laminar_startup_profile(y, d, um, u0, nu, t - dt)) / (2 * dt)
-    u_yy = (u[2:] - 2 * u[1:-1] + u[:-2]) / dy ** 2
-    residual = u_t[1:-1] - nu * u_yy - 2 * nu * um / d ** 2
-    assert np.abs(residual).max() < 1e-3 * np.abs(u_t).max()
-    assert u[0] == 0.0 and abs(u[-1] - u[-2]) < 1e-6
-    # above the bed's layer (2 sqrt(nu t) = 0.05 m; y = 0.15 m) the slope accelerates the plug
-    # uniformly, u0 + g S0 t; at the bed the wall has slowed it
-    assert u[300] == pytest.approx(u0 + 2 * nu * um / d ** 2 * t, abs=1e-5)
-    assert u[10] < u0
-
-
 def test_interpolation_of_a_linear_field_near_a_cut_off_kernel(lattice):
     dx = 0.01
     pos = lattice(20, dx, jitter=0.1, seed=4)
