@@ -8,7 +8,7 @@ export OPENBLAS_NUM_THREADS := 1
 export OMP_NUM_THREADS := 1
 export MKL_NUM_THREADS := 1
 
-.PHONY: run demo test test-slow validate bench paper clean
+.PHONY: run demo test test-slow validate bench paper report $(PARTS:%=part-%) clean
 
 $(BIN)/python:
 	$(PY) -m venv $(VENV)
@@ -34,15 +34,49 @@ test-slow: $(VENV)/.installed
 validate: $(VENV)/.installed
 	$(BIN)/python -m pytest -q -m validation
 
-# the paper's runs, its convergence series and the report (hours: `sphflume check` says how long)
+# the paper's runs, its convergence series and the report, in parts (hours on 2 cores:
+# docs/studies.md). Each part keeps its small outputs (the files the report reads) in
+# validation/, so that `make report` makes docs/validation.md again without rerunning.
 DEV := cases/laminar-d020-developed.toml
-paper: $(VENV)/.installed
-	$(BIN)/sphflume study sweep --table cases/paper.csv --out results/paper
-	$(BIN)/sphflume study convergence $(DEV) --dx 0.01 0.005 0.0025 --out results/paper-dx
-	$(BIN)/sphflume study convergence $(DEV) --dt 4e-4 2e-4 1e-4 --set run.t_end=22 \
-	  --set output.average_window=1.5 \
-	  --restart-from results/paper-dx/dx0.005/checkpoint.npz --out results/paper-dt
-	$(BIN)/sphflume report results/paper results/paper-dx results/paper-dt --out results/report
+KEEP := $(BIN)/python scripts/keep_results.py
+STUDY := $(BIN)/sphflume study
+PARTS := paper paper-dx paper-dt-steady paper-dt paper-turbulent-dx
+paper: $(PARTS:%=part-%) report
+
+part-paper: $(VENV)/.installed
+	$(STUDY) sweep --table cases/paper.csv --out results/paper
+	$(KEEP) results/paper validation/paper
+
+part-paper-dx: $(VENV)/.installed
+	$(STUDY) convergence $(DEV) --dx 0.01 0.005 0.0025 --out results/paper-dx
+	$(KEEP) results/paper-dx validation/paper-dx
+
+# the paper's steps on the steady flow (restarted from the dx = 0.005 run at 20 s)
+part-paper-dt-steady: part-paper-dx
+	$(STUDY) convergence $(DEV) --dt 4e-4 2e-4 1e-4 --set run.t_end=22 \
+	  --set output.average_window=1.5 --restart-from results/paper-dx/dx0.005/checkpoint.npz \
+	  --out results/paper-dt-steady
+	$(KEEP) results/paper-dt-steady validation/paper-dt-steady
+
+# the paper's steps on the developing flow: 2 s from a plug start, averaged over 1.6-2 s
+part-paper-dt: $(VENV)/.installed
+	$(STUDY) convergence $(DEV) --dt 4e-4 2e-4 1e-4 --set flow.start=plug \
+	  --set numerics.dx=0.01 --set run.t_end=2 --set output.average_window=0.4 \
+	  --set output.average_every=0.01 --set output.vtu=false --out results/paper-dt
+	$(KEEP) results/paper-dt validation/paper-dt
+
+# turbulent d = 0.4 in a 2-m flume fed the log law, at a fixed dt (the paper's finest
+# dx = 0.0025 would take about 6 hours on 2 cores: `sphflume check`)
+part-paper-turbulent-dx: $(VENV)/.installed
+	$(STUDY) convergence cases/turbulent-d040.toml --dx 0.02 0.01 0.005 \
+	  --set flume.length=2 --set numerics.dt=1e-3 --set run.t_end=15 \
+	  --set output.average_window=5 --set output.vtu=false --out results/paper-turbulent-dx
+	$(KEEP) results/paper-turbulent-dx validation/paper-turbulent-dx
+
+# docs/validation.md from the parts kept in validation/ (those that are there)
+report: $(VENV)/.installed
+	$(BIN)/sphflume report $(wildcard $(PARTS:%=validation/%)) --out results/report \
+	  --markdown docs/validation.md
 
 bench: $(VENV)/.installed
 	$(BIN)/python benchmarks/throughput.py
