@@ -43,7 +43,7 @@ def main():
     run = Path(a.run)
     sim = Simulation(C.load(run / "case.toml", a.set))
     checkpoint.load(run / "checkpoint.npz", sim)
-    bound, acc, where = Counter(), [], []
+    bound, acc, where, steps, force = Counter(), [], [], [], []
     x_end = sim.geometry.x_max
     for _ in range(a.steps):
         P = sim.parts
@@ -58,8 +58,12 @@ def main():
         acc.append(sim.acc_max)
         lim = limits(sim)
         bound[min(lim, key=lim.get)] += 1
+        steps.append(dt)
+        force.append(lim["force"])
     n = sum(bound.values())
     print("binding limit: " + ", ".join(f"{k} {v / n:.0%}" for k, v in bound.most_common()))
+    print(f"the step dt (s): median {np.median(steps):.2e}, 10th percentile "
+          f"{np.percentile(steps, 10):.2e}; the force limit's median {np.median(force):.2e}")
     p = np.percentile(acc, [50, 90, 99])
     print(f"largest fluid acceleration a step (m/s^2): median {p[0]:.1f}, 90th {p[1]:.1f}, "
           f"99th {p[2]:.1f}")
