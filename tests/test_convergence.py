@@ -129,8 +129,9 @@ def test_the_sampler_gives_the_noise_of_its_window_mean():
     standard error s / sqrt(80), the median over the 10 rows within 25% (one point's
     8-block estimate scatters by about 30%), whatever the drift (a flow still
     developing); the mean is the samples' mean. The section's depth and discharge come
-    from the particles in a 4-dx slab: a lattice 0.2 m deep at 0.3 m/s gives 0.2 m and
-    0.06 m^2/s with no noise."""
+    from the particles in a slab as wide as the flow is deep: a lattice 0.2 m deep at
+    0.3 m/s gives 0.2 m and 0.06 m^2/s with no noise, whatever the summation density of
+    its surface row."""
     from types import SimpleNamespace
 
     from sphflume.case import load
@@ -147,10 +148,11 @@ def test_the_sampler_gives_the_noise_of_its_window_mean():
     sampler.profile = lambda sim: draws[-1]
     from sphflume.particles import FLUID
     dx = c.numerics.dx
-    gx, gy = np.meshgrid(np.arange(0.7 + dx / 2, 0.9, dx), np.arange(dx / 2, 0.2, dx))
+    gx, gy = np.meshgrid(np.arange(0.6 + dx / 2, 1.0, dx), np.arange(dx / 2, 0.2, dx))
     pos = np.column_stack([gx.ravel(), gy.ravel()])
     n = len(pos)
-    parts = SimpleNamespace(kind=np.full(n, FLUID), pos=pos, rho=np.full(n, c.fluid.rho0),
+    rho = np.where(pos[:, 1] > 0.2 - dx, 0.6, 1.0) * c.fluid.rho0  # the surface row's deficit
+    parts = SimpleNamespace(kind=np.full(n, FLUID), pos=pos, rho=rho,
                             vel=np.column_stack([np.full(n, 0.3), np.zeros(n)]))
     for k in range(80):
         u = 0.1 + 0.5 * k * 0.05 * np.linspace(0, 1, ny) + sd * rng.standard_normal(ny)

@@ -33,9 +33,12 @@ class ProfileSampler:
         self.n = 0
         window = case.output.average_window
         self.u_batches = BatchMeans(self.t_start, window, self.y.size)
-        # the section's depth (the water's area over a slab 4 dx wide, over its width) and
-        # discharge q = sum V u / width: from the particles, no interpolation
-        self.slab = case.output.section + 2 * dx * np.array([-1.0, 1.0])
+        # the section's depth (the water's area over a slab as wide as the flow is deep,
+        # over its width) and discharge q = sum V u / width: from the particles, with
+        # each particle's volume m / rho0 (the summation density of the surface rows is
+        # short of rho0 by their missing neighbours, so m / rho would count them large)
+        half = 0.5 * max(4 * dx, case.flow.depth)
+        self.slab = case.output.section + half * np.array([-1.0, 1.0])
         self.balance = BatchMeans(self.t_start, window, 2)
 
     def profile(self, sim):
@@ -73,13 +76,13 @@ class ProfileSampler:
     def depth_and_discharge(self, P):
         """(depth, q) at the section now: the flow particles' volume in the slab over its
         width (the water stands on the bed: its mean depth there) and sum V u over the
-        width."""
+        width, V = m / rho0."""
         flow = (P.kind == FLUID) | (P.kind == OUTFLOW)
         x = P.pos[:, 0]
         inside = flow & (x >= self.slab[0]) & (x < self.slab[1])
-        vol = self.case.m / P.rho[inside]
+        vol = self.case.m / self.case.fluid.rho0
         width = self.slab[1] - self.slab[0]
-        return np.array([vol.sum() / width, (vol * P.vel[inside, 0]).sum() / width])
+        return np.array([inside.sum() * vol / width, vol * P.vel[inside, 0].sum() / width])
 
     def state(self):
         """The accumulators, for a checkpoint (JSON: floats round-trip exactly)."""

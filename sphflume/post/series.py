@@ -29,12 +29,13 @@ class Series:
                      p=float(r[2])) for k, ((x, y), r) in enumerate(zip(self.probes, res))]
 
     def level_rows(self, t, parts):
-        """eta per column and q = sum_a u_a V_a / width over the column's flow particles."""
+        """eta per column and q = sum_a u_a V_a / width over the column's flow particles,
+        V = m / rho0 (not m / rho: the surface rows' summation density is short)."""
         P, lv = parts, self.level
         eta = lv.level(P.kind, P.pos)
         flow = (P.kind == FLUID) | (P.kind == OUTFLOW)
         k = np.floor((P.pos[flow, 0] - lv.x0) / lv.width).astype(np.int64)
         inside = (k >= 0) & (k < lv.n)
-        vol = self.case.m / P.rho[flow]
-        q = np.bincount(k[inside], weights=(P.vel[flow, 0] * vol)[inside], minlength=lv.n) / lv.width
+        vol = self.case.m / self.case.fluid.rho0
+        q = np.bincount(k[inside], weights=P.vel[flow, 0][inside] * vol, minlength=lv.n) / lv.width
         return [dict(t=t, x=float(x), eta=float(e), q=float(qq)) for x, e, qq in zip(lv.x, eta, q)]

@@ -99,7 +99,7 @@ def _channel_section(case, sim, sampler, out, uv, pm):
 
 def _section_balance(case, sampler):
     """The section's time-averaged depth and discharge (from the particles in a slab
-    4 dx wide) with their sampling noise, against the case's depth and the feed."""
+    as wide as the flow is deep) with their sampling noise, against the case's depth and the feed."""
     b = sampler.section_balance()
     q_feed = case.flow.feed_velocity * case.flow.depth
 
