@@ -8,7 +8,7 @@ export OPENBLAS_NUM_THREADS := 1
 export OMP_NUM_THREADS := 1
 export MKL_NUM_THREADS := 1
 
-.PHONY: run demo test test-slow validate bench paper report $(PARTS:%=part-%) clean
+.PHONY: run demo test test-slow validate bench paper report clean
 
 $(BIN)/python:
 	$(PY) -m venv $(VENV)
@@ -36,30 +36,35 @@ validate: $(VENV)/.installed
 
 # the paper's runs, its convergence series and the report, in parts (hours on 2 cores:
 # docs/studies.md). Each part keeps its small outputs (the files the report reads) in
-# validation/, so that `make report` makes docs/validation.md again without rerunning.
+# validation/, which the repository holds: a part kept there is not run again, and
+# `make report` makes docs/validation.md from validation/ without rerunning anything.
 DEV := cases/laminar-d020-developed.toml
 KEEP := $(BIN)/python scripts/keep_results.py
 STUDY := $(BIN)/sphflume study
-PARTS := paper paper-dx paper-dt-steady paper-dt paper-turbulent-dx
-paper: $(PARTS:%=part-%) report
+PAPER_CASES := $(shell tail -n +2 cases/paper.csv | cut -d, -f2)
+STUDIES := paper-dx paper-dt paper-dt-steady paper-turbulent-dx
+paper: $(PAPER_CASES:%=validation/paper/%/summary.json) \
+       $(STUDIES:%=validation/%/convergence.json) report
 
-part-paper: $(VENV)/.installed
-	$(STUDY) sweep --table cases/paper.csv --out results/paper
-	$(KEEP) results/paper validation/paper
+# one shipped case of the paper: run, or resumed from its checkpoint if interrupted
+validation/paper/%/summary.json: | $(VENV)/.installed
+	if [ -f results/paper/$*/checkpoint.npz ]; then $(BIN)/sphflume resume results/paper/$*; \
+	else $(BIN)/sphflume run cases/$*.toml --out results/paper/$*; fi
+	$(KEEP) results/paper/$* validation/paper/$*
 
-part-paper-dx: $(VENV)/.installed
+validation/paper-dx/convergence.json: | $(VENV)/.installed
 	$(STUDY) convergence $(DEV) --dx 0.01 0.005 0.0025 --out results/paper-dx
 	$(KEEP) results/paper-dx validation/paper-dx
 
 # the paper's steps on the steady flow (restarted from the dx = 0.005 run at 20 s)
-part-paper-dt-steady: part-paper-dx
+validation/paper-dt-steady/convergence.json: validation/paper-dx/convergence.json
 	$(STUDY) convergence $(DEV) --dt 4e-4 2e-4 1e-4 --set run.t_end=22 \
 	  --set output.average_window=1.5 --restart-from results/paper-dx/dx0.005/checkpoint.npz \
 	  --out results/paper-dt-steady
 	$(KEEP) results/paper-dt-steady validation/paper-dt-steady
 
 # the paper's steps on the developing flow: 2 s from a plug start, averaged over 1.6-2 s
-part-paper-dt: $(VENV)/.installed
+validation/paper-dt/convergence.json: | $(VENV)/.installed
 	$(STUDY) convergence $(DEV) --dt 4e-4 2e-4 1e-4 --set flow.start=plug \
 	  --set numerics.dx=0.01 --set run.t_end=2 --set output.average_window=0.4 \
 	  --set output.average_every=0.01 --set output.vtu=false --out results/paper-dt
@@ -67,16 +72,16 @@ part-paper-dt: $(VENV)/.installed
 
 # turbulent d = 0.4 in a 2-m flume fed the log law, at a fixed dt (the paper's finest
 # dx = 0.0025 would take about 6 hours on 2 cores: `sphflume check`)
-part-paper-turbulent-dx: $(VENV)/.installed
+validation/paper-turbulent-dx/convergence.json: | $(VENV)/.installed
 	$(STUDY) convergence cases/turbulent-d040.toml --dx 0.02 0.01 0.005 \
 	  --set flume.length=2 --set numerics.dt=1e-3 --set run.t_end=15 \
 	  --set output.average_window=5 --set output.vtu=false --out results/paper-turbulent-dx
 	$(KEEP) results/paper-turbulent-dx validation/paper-turbulent-dx
 
 # docs/validation.md from the parts kept in validation/ (those that are there)
-report: $(VENV)/.installed
-	$(BIN)/sphflume report $(wildcard $(PARTS:%=validation/%)) --out results/report \
-	  --markdown docs/validation.md
+REPORTED := $(wildcard $(PAPER_CASES:%=validation/paper/%) $(STUDIES:%=validation/%))
+report: | $(VENV)/.installed
+	$(BIN)/sphflume report $(REPORTED) --out results/report --markdown docs/validation.md
 
 bench: $(VENV)/.installed
 	$(BIN)/python benchmarks/throughput.py
