@@ -15,6 +15,9 @@ from ..case import CaseError, load, shipped
 from ..case.compare import differences
 from . import paper
 
+# the order the paper calls first order: it reads its CR(dt) = 0.98 and 1.02 as O(dt)
+FIRST_ORDER = 0.9
+
 
 @dataclass(frozen=True)
 class Num:
@@ -268,6 +271,7 @@ def _convergence_blocks(d, cv):
     rows = [("CR, eq. (24)/(27)", cv.num("CR"), f"{said}" if said else "")]
     if c["CR"] == "unresolved":  # the order solved all the same, marked as noise
         rows.append(("CR from differences within twice their noise", cv.num("CR_measured"), ""))
+    rows.append(("first order or better, as the paper finds", _first_order(c["CR"]), ""))
     if "normalised" in c:  # the turbulent figures' U/U_max
         rows.append(("CR of U/U_max", cv.num("normalised.CR"), ""))
     for i in range(len(c["E"])):
@@ -285,6 +289,15 @@ def _convergence_blocks(d, cv):
             Figure(f"{slug(d)}-convergence", figures.convergence_figure(c),
                    f"{sym}: profiles of the series on {c['points']} points over the depth, "
                    "their differences, and the near-bed region")]
+
+
+def _first_order(cr):
+    """Whether a series' CR agrees with the paper's finding of first order, and why not."""
+    if cr == "unresolved":
+        return "not measured: the finer difference is within twice its noise"
+    if not cr == cr:  # NaN
+        return "no order: a difference is zero"
+    return "yes" if cr >= FIRST_ORDER else f"no: below first order ({FIRST_ORDER})"
 
 
 def blocks_for(folders):
