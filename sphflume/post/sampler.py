@@ -11,7 +11,6 @@ from .interpolation import interpolate
 from .profiles import power_law_amplitude, profile_points
 
 
-
 class ProfileSampler:
     """Time average of the velocity profile at x = section (MLS kernel interpolation
     of the fluid velocity at the particle-row heights), over the final window, and the
@@ -37,7 +36,8 @@ class ProfileSampler:
         # over its width) and discharge q = sum V u / width: from the particles, with
         # each particle's volume m / rho0 (the summation density of the surface rows is
         # short of rho0 by their missing neighbours, so m / rho would count them large)
-        half = 0.5 * max(4 * dx, case.flow.depth)
+        x = case.output.section  # the slab stays inside the flume
+        half = max(min(0.5 * case.flow.depth, x, case.flume.length - x), 2 * dx)
         self.slab = case.output.section + half * np.array([-1.0, 1.0])
         self.balance = BatchMeans(self.t_start, window, 2)
 
