@@ -79,7 +79,7 @@ validation/paper-turbulent-dx/convergence.json: | $(VENV)/.installed
 	$(KEEP) results/paper-turbulent-dx validation/paper-turbulent-dx
 
 # docs/validation.md from the parts kept in validation/ (those that are there)
-REPORTED := $(wildcard $(PAPER_CASES:%=validation/paper/%) $(STUDIES:%=validation/%))
+REPORTED = $(wildcard $(PAPER_CASES:%=validation/paper/%) $(STUDIES:%=validation/%))
 report: | $(VENV)/.installed
 	$(BIN)/sphflume report $(REPORTED) --out results/report --markdown docs/validation.md
 
