@@ -72,6 +72,9 @@ def _parser():
     rs.add_argument("--t-end", type=float, default=None, metavar="SECONDS",
                     help="run on to this simulated time (a finished run too); the profile "
                     "is then averaged over the window before the new end")
+    rs.add_argument("--threads", type=int, default=None, metavar="N",
+                    help="numba threads from here on (run.threads; the results do not "
+                    "depend on it)")
     c = sub.add_parser("check", help="validate a case, print it fully resolved and what it "
                        "implies (velocities, Reynolds and Froude numbers, particles, steps, "
                        "an estimated wall time)")
@@ -206,7 +209,8 @@ def _prepare_resume(args):
                 return 0
         except (OSError, ValueError):
             pass  # no or unreadable summary: the checkpoint decides
-    args.case, args.set, args.out, args.force = str(d / "case.toml"), [], str(d), False
+    threads = [] if args.threads is None else [f"run.threads={args.threads}"]
+    args.case, args.set, args.out, args.force = str(d / "case.toml"), threads, str(d), False
     args.restart_from = None
     return None
 

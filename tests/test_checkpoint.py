@@ -269,3 +269,18 @@ def test_progress_into_a_log_file_is_a_line_every_30_s_not_every_10_steps(tmp_pa
     frames = r.stderr.count("%|")  # text mode reads tqdm's \r as a line end
     assert frames <= 3, (frames, r.stderr[-400:])
     assert "1.500/1.500 s" in r.stderr
+
+
+def test_resume_threads_override_the_folder_case(tmp_path):
+    """`resume DIR --threads N` runs the folder's case with run.threads = N; without it,
+    the folder's case as it is."""
+    from argparse import Namespace
+
+    from sphflume.case import shipped
+    from sphflume.cli import _prepare_resume
+    (tmp_path / "case.toml").write_text(shipped.path("tutorial").read_text())
+    (tmp_path / "checkpoint.npz").write_bytes(b"")
+    for threads, expected in ((2, ["run.threads=2"]), (None, [])):
+        args = Namespace(dir=str(tmp_path), t_end=None, threads=threads)
+        assert _prepare_resume(args) is None
+        assert args.set == expected and args.case == str(tmp_path / "case.toml")
