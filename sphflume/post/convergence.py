@@ -5,10 +5,12 @@ the depth, the order CR, and the Richardson-extrapolated profile."""
 import numpy as np
 from scipy.optimize import brentq
 
+from .batch_means import BLOCKS
+
 POINTS = 40  # the paper's "40 points from each subfigure"
 NORM = "RMS over the points"  # E of eqs. (22)-(27)
-NOISE_RULE = ("noise: the sampling noise of each E (batch means of 4 blocks of each run's "
-              "window); CR is 'unresolved' where the finer E <= 2 noise")
+NOISE_RULE = (f"noise: the sampling noise of each E (batch means of {BLOCKS} blocks of each "
+              "run's window); CR is 'unresolved' where the finer E <= 2 noise")
 
 
 def on_common_points(y, u, depth, n=POINTS, bottom=0.0):
@@ -135,17 +137,15 @@ def study_order(parameter, values, profiles, depth, names):
                  l2_vs_richardson=(_relative_l2(ui[mono], extrapolated[mono])
                                    if extrapolated is not None and mono.any() else None))
             for n, h, ui in zip(names, values, u)]
-    result = dict(parameter=parameter, points=int(y.size), depth_m=float(depth),
+    return dict(parameter=parameter, points=int(y.size), depth_m=float(depth),
                 y_range_m=[lo, hi], CR=triples[-1]["CR"], CR_measured=cr, norm=NORM,
                 monotone_points=int(mono.sum()), monotone=mono.tolist(),
                 E=[t["E_coarse"] for t in triples] + [triples[-1]["E_fine"]],
                 noise=[_or_none(n) for n in e_noise], noise_rule=NOISE_RULE,
                 triples=triples, runs=runs, y_m=y.tolist(), u_m_per_s=[x.tolist() for x in u],
                 u_law_m_per_s=law.tolist(),
-                u_richardson_m_per_s=([None if not np.isfinite(v) else float(v)
-                                       for v in extrapolated]
+                u_richardson_m_per_s=([_or_none(v) for v in extrapolated]
                                       if extrapolated is not None else None))
-    return result
 
 
 def normalised_order(values, profiles):

@@ -38,7 +38,7 @@ class ProfileSampler:
         # short of rho0 by their missing neighbours, so m / rho would count them large)
         x = case.output.section  # the slab stays inside the flume
         half = max(min(0.5 * case.flow.depth, x, case.flume.length - x), 2 * dx)
-        self.slab = case.output.section + half * np.array([-1.0, 1.0])
+        self.slab = x + half * np.array([-1.0, 1.0])
         self.balance = BatchMeans(self.t_start, window, 2)
 
     def profile(self, sim):
