@@ -190,3 +190,30 @@ def test_the_normalised_series_measures_the_shape_alone():
     yc = 0.01 + (np.arange(40) + 0.5) * 0.38 / 40
     np.testing.assert_allclose(n["u_over_u_max"][0], np.interp(yc, y, law) / law.max(),
                                rtol=1e-12)
+
+
+def test_a_window_lengthened_k_times_keeps_its_blocks():
+    """Batch means of a window lengthened 3 times from the same start (a run extended to
+    beat its noise): each 3 old blocks are merged into one, so the blocks, the mean and
+    the noise are those of one window that had been 3 times longer from the start. A
+    length that is not a whole multiple leaves the noise unknown, not wrong."""
+    from sphflume.post.batch_means import BatchMeans
+    rng = np.random.default_rng(5)
+    t = np.arange(0.0, 12.0, 0.05) + 0.01
+    u = 0.1 + 0.01 * rng.standard_normal((t.size, 3))
+    whole = BatchMeans(0.0, 12.0, 3)
+    for ti, ui in zip(t, u):
+        whole.add(ti, ui)
+    short = BatchMeans(0.0, 4.0, 3)
+    for ti, ui in zip(t[t < 4.0], u[t < 4.0]):
+        short.add(ti, ui)
+    longer = BatchMeans(0.0, 12.0, 3)
+    longer.restore(short.state())
+    for ti, ui in zip(t[t >= 4.0], u[t >= 4.0]):
+        longer.add(ti, ui)
+    np.testing.assert_array_equal(longer.n, whole.n)
+    np.testing.assert_allclose(longer.mean(), whole.mean(), rtol=1e-12)
+    np.testing.assert_allclose(longer.noise(), whole.noise(), rtol=1e-9)
+    odd = BatchMeans(0.0, 10.0, 3)
+    odd.restore(short.state())
+    assert np.all(np.isnan(odd.noise()))

@@ -44,12 +44,22 @@ class BatchMeans:
         return np.where(full, scatter / np.sqrt(BLOCKS), np.nan)
 
     def state(self):
-        return dict(sum=self.sum.tolist(), n=self.n.tolist())
+        return dict(sum=self.sum.tolist(), n=self.n.tolist(), length=self.length)
 
     def restore(self, s):
-        """The sums of a checkpoint; one without them (or of another size) leaves the
-        noise unknown."""
-        if s is not None and np.shape(s.get("n")) == self.n.shape:
-            self.sum, self.n = np.array(s["sum"]), np.array(s["n"])
-        else:
+        """The sums of a checkpoint. A window lengthened k times (k whole, the same start:
+        a run extended to beat its noise) merges each k old blocks into one; a checkpoint
+        without sums, of another size or another block length leaves the noise unknown."""
+        if s is None or np.shape(s.get("n")) != self.n.shape:
             self.n[:] = np.nan
+            return
+        k = self.length / s.get("length", self.length)
+        if not (k >= 1 and abs(k - round(k)) < 1e-9):
+            self.n[:] = np.nan
+            return
+        k = round(k)
+        old_sum, old_n = np.array(s["sum"]), np.array(s["n"])
+        self.sum[:], self.n[:] = 0.0, 0.0
+        for i in range(BLOCKS):  # old block i spans part of new block i // k
+            self.sum[i // k] += old_sum[i]
+            self.n[i // k] += old_n[i]
