@@ -86,9 +86,12 @@ validation/paper-turbulent-dx/convergence.json: | $(VENV)/.installed
 	$(KEEP) results/paper-turbulent-dx validation/paper-turbulent-dx
 
 # docs/validation.md from the parts kept in validation/ (those that are there)
-REPORTED = $(wildcard $(PAPER_CASES:%=validation/paper/%) $(STUDIES:%=validation/%))
+PARTS = $(PAPER_CASES:%=validation/paper/%) $(STUDIES:%=validation/%)
+REPORTED = $(wildcard $(PARTS))
+MISSING = $(filter-out $(REPORTED),$(PARTS))
 report: | $(VENV)/.installed
-	$(BIN)/sphflume report $(REPORTED) --out results/report --markdown docs/validation.md
+	$(BIN)/sphflume report $(REPORTED) --out results/report --markdown docs/validation.md \
+	  $(if $(MISSING),--missing $(MISSING))
 
 bench: $(VENV)/.installed
 	$(BIN)/python benchmarks/throughput.py

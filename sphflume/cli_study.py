@@ -57,6 +57,8 @@ def add_parsers(sub):
     rp.add_argument("--out", required=True, help="folder of report.html")
     rp.add_argument("--markdown", default=None, metavar="FILE",
                     help="also a Markdown page (its figures in figures/<name>/ beside it)")
+    rp.add_argument("--missing", nargs="*", default=[], metavar="PART",
+                    help="parts expected but not made yet: named on the page as missing")
 
 
 def _plan(args):
@@ -140,7 +142,8 @@ def report(args):
             return 2
     try:
         paths = write_report(args.folders, args.out, args.markdown,
-                             command="sphflume report " + " ".join(sys.argv[2:]))
+                             command="sphflume report " + " ".join(sys.argv[2:]),
+                             missing=args.missing)
     except (CaseError, ValueError, KeyError) as e:
         print(f"sphflume: bad input: report: {e}", file=sys.stderr)
         return 2

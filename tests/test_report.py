@@ -83,7 +83,8 @@ def test_the_report_embeds_every_figure_and_every_number_is_its_source_s(study, 
     out, _ = study
     run_dir = out / "dt0.002"
     html, md = write_report([str(run_dir), str(out)], tmp_path / "report",
-                            markdown=tmp_path / "docs" / "validation.md")
+                            markdown=tmp_path / "docs" / "validation.md",
+                            missing=["validation/paper/not-yet"])
     page = _Page()
     page.feed(html.read_text())
     assert not page.external  # self-contained: nothing to fetch
@@ -104,3 +105,9 @@ def test_the_report_embeds_every_figure_and_every_number_is_its_source_s(study, 
     figs = list((md.parent / "figures" / "validation").glob("*.png"))
     assert len(figs) == len(page.figures)
     assert all(f"figures/validation/{f.name}" in md.read_text() for f in figs)
+    # the table of parts: their runs' wall time added up, and the parts not made yet
+    walls = (json.loads((run_dir / "summary.json").read_text())["wall_time_s"]
+             + json.loads((out / "study.json").read_text())["runs_wall_time_s"])
+    text = md.read_text()
+    assert f"The runs of these parts took {walls:,.0f} s" in text
+    assert "Not made yet, so not in this report: validation/paper/not-yet." in text

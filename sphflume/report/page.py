@@ -317,10 +317,42 @@ def _first_order(cr):
     return "yes" if cr >= FIRST_ORDER else f"no: below first order ({FIRST_ORDER})"
 
 
-def blocks_for(folders):
-    """The report's blocks for run and study folders, in the order given (a Figure's
-    image is its PNG)."""
-    out = []
+def _part_row(folder):
+    """(folder, what, status, commit, wall time of its runs) of one run or study folder."""
+    d = Path(folder)
+    if (d / "study.json").is_file():
+        st = Source(folder, "study.json")
+        runs = st.data.get("runs", [])
+        first = Source(d / runs[0]["folder"], "summary.json") if runs else st
+        done = sum(r.get("status") == "finished" for r in runs)
+        return (str(d), f"{st.data.get('kind')} of {Path(str(st.data.get('plan', {}).get('case'))).stem}",
+                f"{done} of {len(runs)} runs finished", first.num("provenance.commit") or "",
+                st.num("runs_wall_time_s") or "")
+    s = Source(folder, "summary.json")
+    return (str(d), f"run of {s.data.get('case')}", s.data.get("status", "?"),
+            s.num("provenance.commit") or "", s.num("wall_time_s") or "")
+
+
+def overview_blocks(folders, missing=()):
+    """The page's first table: each part, what it is, the commit that made it and its
+    runs' wall time, their sum (one after another on the machines they name), and the
+    parts not made yet."""
+    rows = [_part_row(f) for f in folders]
+    total = sum(r[4].value for r in rows if isinstance(r[4], Num))
+    blocks = [Heading("Parts of this report", "parts"),
+              Table(("part", "what", "status", "commit", "wall time of its runs (s)"), rows),
+              Paragraph(f"The runs of these parts took {total:,.0f} s ({total / 3600:.1f} h) "
+                        "one after another, each on the threads its table names.")]
+    if missing:
+        blocks.append(Paragraph("Not made yet, so not in this report: " + ", ".join(missing)
+                                + "."))
+    return blocks
+
+
+def blocks_for(folders, missing=()):
+    """The report's blocks for run and study folders, in the order given, after the
+    table of parts (a Figure's image is its PNG); `missing`: parts expected but not made."""
+    out = overview_blocks(folders, missing)
     for f in folders:  # figures become PNG bytes folder by folder (few open at once)
         blocks = study_blocks(f) if (Path(f) / "study.json").is_file() else run_blocks(f)
         out += [Figure(b.name, figures.png_bytes(b.image), b.caption)

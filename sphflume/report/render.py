@@ -73,10 +73,11 @@ def to_markdown(blocks, title, byline, figure_dir, page_dir):
     return "\n".join(lines) + "\n"
 
 
-def write_report(folders, out_dir, markdown=None, command=None):
+def write_report(folders, out_dir, markdown=None, command=None, missing=()):
     """report.html in out_dir (and the Markdown page `markdown`, its figures in
-    figures/ beside it) for the run and study folders; returns the written paths."""
-    blocks = blocks_for(folders)
+    figures/ beside it) for the run and study folders, naming the `missing` parts;
+    returns the written paths."""
+    blocks = blocks_for(folders, missing)
     made = datetime.now(timezone.utc).strftime("%Y-%m-%d %H:%M UTC")
     byline = (f"Made {made} by sphflume {__version__} (commit {commit() or 'unknown'})"
               + (f" with `{command}`" if command else "") + ".")
