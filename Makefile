@@ -52,13 +52,15 @@ validation/paper/%/summary.json: | $(VENV)/.installed
 	else $(BIN)/sphflume run cases/$*.toml --out results/paper/$*; fi
 	$(KEEP) results/paper/$* validation/paper/$*
 
+# averaged over 20-32 s: a 4-s window leaves the finer difference within twice its noise
 validation/paper-dx/convergence.json: | $(VENV)/.installed
-	$(STUDY) convergence $(DEV) --dx 0.01 0.005 0.0025 --out results/paper-dx
+	$(STUDY) convergence $(DEV) --dx 0.01 0.005 0.0025 --set run.t_end=32 \
+	  --set output.average_window=12 --out results/paper-dx
 	$(KEEP) results/paper-dx validation/paper-dx
 
-# the paper's steps on the steady flow (restarted from the dx = 0.005 run at 20 s)
+# the paper's steps on the steady flow (restarted from the dx = 0.005 run at 32 s)
 validation/paper-dt-steady/convergence.json: validation/paper-dx/convergence.json
-	$(STUDY) convergence $(DEV) --dt 4e-4 2e-4 1e-4 --set run.t_end=22 \
+	$(STUDY) convergence $(DEV) --dt 4e-4 2e-4 1e-4 --set run.t_end=34 \
 	  --set output.average_window=1.5 --restart-from results/paper-dx/dx0.005/checkpoint.npz \
 	  --out results/paper-dt-steady
 	$(KEEP) results/paper-dt-steady validation/paper-dt-steady
