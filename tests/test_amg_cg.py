@@ -54,3 +54,44 @@ def test_same_bits_on_one_and_two_threads():
         out.append(s.solve(A, b))
     numba.set_num_threads(numba.config.NUMBA_NUM_THREADS)
     assert np.array_equal(out[0], out[1])
+
+
+def _flume(nx, ny, parked):
+    """A Laplacian over nx x ny unknowns whose first `parked` columns are identity rows
+    (parked slots: no coupling), as the PPE holds the slots the inflow will fill."""
+    import scipy.sparse as sp
+    A = pyamg.gallery.poisson((ny, nx)).tocsr()
+    park = (np.arange(nx * ny) % nx) < parked
+    D = sp.diags((~park).astype(float))
+    A = sp.csr_matrix(D @ A @ D + sp.diags(park.astype(float)))
+    A.eliminate_zeros()
+    return A
+
+
+def test_rows_the_inflow_fills_join_the_coarse_space_and_a_resume_joins_them_alike():
+    """A hierarchy set up with 6 parked columns, solving after 3 of them were filled:
+    kept as it was, CG takes 10 iterations to 1e-6 (a fresh set-up: 5); with the new
+    rows joined to their neighbours' prolongator rows, 8. A solver resumed from its
+    state joins the same rows the same way: the same bits."""
+    A0, A1 = _flume(200, 40, 6), _flume(200, 40, 3)
+    b = np.random.default_rng(1).normal(size=A1.shape[0])
+    b[np.arange(b.size) % 200 < 3] = 0.0
+
+    def iterations(build, join):
+        s = AMGConjugateGradient(tol=1e-6)
+        s._build(build)
+        s._hierarchy.set_finest(A1)
+        if join:
+            s._join(A1)
+        return s._hierarchy.solve(b, np.zeros_like(b), 1e-6, 500)[0], s
+
+    fresh, _ = iterations(A1, False)
+    kept, _ = iterations(A0, False)
+    joined, s = iterations(A0, True)
+    assert (fresh, kept, joined) == (5, 10, 8)
+    assert s._joined[0].size == 3 * 40  # every filled row, some through a filled one
+    resumed = AMGConjugateGradient(tol=1e-6)
+    resumed.set_state(s.state())
+    for name in ("P_ip", "P_ix", "P_dat", "R_ip", "R_ix", "R_dat"):
+        for a, c in zip(getattr(s._hierarchy, name), getattr(resumed._hierarchy, name)):
+            np.testing.assert_array_equal(a, c)

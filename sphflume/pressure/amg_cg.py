@@ -289,6 +289,14 @@ class Hierarchy:
         self.A_ip, self.A_ix, self.A_dat = ((ip,) + self.A_ip[1:], (ix,) + self.A_ix[1:],
                                             (dat,) + self.A_dat[1:])
 
+    def set_first_prolongator(self, P, R):
+        """The prolongator and restriction between the finest and the next level."""
+        for name, M in (("P", P), ("R", R)):
+            ip, ix, dat = _csr(M)
+            setattr(self, f"{name}_ip", (ip,) + getattr(self, f"{name}_ip")[1:])
+            setattr(self, f"{name}_ix", (ix,) + getattr(self, f"{name}_ix")[1:])
+            setattr(self, f"{name}_dat", (dat,) + getattr(self, f"{name}_dat")[1:])
+
     def residual_norm(self, b, x):
         """|b - A x| on the finest level, on all threads."""
         r = np.empty_like(b)

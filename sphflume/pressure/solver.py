@@ -88,15 +88,57 @@ class DirectLU:
             setattr(self, k, s[k.lstrip("_")])
 
 
+def _unprolongated(A, P):
+    """Rows that are unknowns of A (more than their diagonal) but have no row in the
+    prolongator P: particles that were identity rows at the set-up (parked slots the
+    inflow has filled since, surface particles now inside the water)."""
+    return np.flatnonzero((np.diff(A.indptr) > 1) & (np.diff(P.indptr) == 0))
+
+
+def join_new_rows(A, P):
+    """(P', rows, sources): P with each unprolongated row of A given the prolongator row
+    of its most strongly coupled neighbour that has one (rows whose neighbours have none
+    yet take theirs in the next round). A column the inflow feeds is thereby in the coarse
+    space at once; without it the coarse correction misses it until the next set-up, and
+    CG takes 12-17 iterations instead of 8-9 (laminar-d010, dx = 0.0025, 10 steps after a
+    set-up: docs/performance.md)."""
+    rows_all, sources_all = [], []
+    todo = _unprolongated(A, P)
+    while todo.size:
+        has = np.diff(P.indptr) > 0
+        rows, sources = [], []
+        for i in todo:  # a column of the inflow: tens of rows, not the flume's
+            lo, hi = A.indptr[i], A.indptr[i + 1]
+            j, a = A.indices[lo:hi], np.abs(A.data[lo:hi])
+            ok = (j != i) & has[j]
+            if ok.any():
+                rows.append(i)
+                sources.append(j[ok][np.argmax(a[ok])])
+        if not rows:
+            break  # an island of new rows: the smoother alone until the next set-up
+        P = copy_rows(P, np.array(rows), np.array(sources))
+        rows_all += rows
+        sources_all += sources
+        todo = _unprolongated(A, P)
+    return P, np.array(rows_all, np.int64), np.array(sources_all, np.int64)
+
+
+def copy_rows(P, rows, sources):
+    """P with its (empty) rows `rows` set to its rows `sources`, indices sorted (so that
+    joining in one go or in rounds gives the same arrays, and the same bits)."""
+    S = sp.csr_matrix((np.ones(rows.size), (rows, sources)), shape=(P.shape[0], P.shape[0]))
+    return sp.csr_matrix(P + S @ P).sorted_indices()
+
+
 class AMGConjugateGradient(DirectLU):
     """pressure.solver = 'amg-cg': conjugate gradients preconditioned by an AMG V-cycle
     (hierarchy by pyamg, pressure.amg; the solve in numba on all threads, amg_cg),
     warm-started from the last pressure. The full set-up (strength, aggregation,
     prolongators, coarse operators) runs every `rebuild_every` steps, when the system
     size changes, or when the iterations grow past 1.5x (+2) those after the last
-    set-up; in the steps between, the hierarchy is kept and only the smoother sees the
-    current matrix (the matrix changes slowly, and a stale hierarchy still brings CG to
-    the tolerance in about as many iterations)."""
+    set-up; in the steps between, the hierarchy is kept, the smoother sees the current
+    matrix, and rows that became unknowns join the coarse space of a neighbour
+    (join_new_rows)."""
 
     COUNTERS = DirectLU.COUNTERS + ("_iters_at_build", "_age")
 
@@ -132,6 +174,7 @@ class AMGConjugateGradient(DirectLU):
         self._P = [sp.csr_matrix(lvl.P) for lvl in lv[:-1]]
         self._R = [sp.csr_matrix(lvl.R) for lvl in lv[:-1]]
         self._hierarchy = Hierarchy([sp.csr_matrix(lvl.A) for lvl in lv], self._P, self._R)
+        self._joined = (np.empty(0, np.int64), np.empty(0, np.int64))  # rows, sources
         self._n = A.shape[0]
         self._age = 0
         self.rebuilds += 1
@@ -159,6 +202,7 @@ class AMGConjugateGradient(DirectLU):
             # the smoother always sees the current matrix; the coarse levels keep those
             # of the last set-up (still a symmetric preconditioner)
             self._hierarchy.set_finest(A)
+            self._join(A)
         self._age += 1
         H = self._hierarchy
         # warm start only when it helps: the dynamic pressure P' of a split solve
@@ -171,13 +215,28 @@ class AMGConjugateGradient(DirectLU):
             self._iters_at_build = max(its, 1)
         return x, its, H.residual_norm(b, x) / bnorm  # the true residual, not CG's own
 
+    def _join(self, A):
+        """New unknowns into the first prolongator (and its transpose), remembered in
+        order so that a resumed run joins them the same way."""
+        P, rows, sources = join_new_rows(A, self._P[0])
+        if rows.size:
+            self._set_first_prolongator(P)
+            self._joined = tuple(np.concatenate([a, b]) for a, b in
+                                 zip(self._joined, (rows, sources)))
+
+    def _set_first_prolongator(self, P):
+        self._P[0], self._R[0] = P, sp.csr_matrix(P.T)
+        self._hierarchy.set_first_prolongator(self._P[0], self._R[0])
+
     def state(self):
-        """Counters, and the matrix of the last full set-up: the set-up is a function of
-        that matrix alone, so a resumed run rebuilds the same hierarchy bit for bit."""
+        """Counters, the matrix of the last full set-up and the rows joined since: the
+        set-up is a function of that matrix alone, so a resumed run rebuilds the same
+        hierarchy bit for bit."""
         s = super().state()
         A = self._A_build
         if A is not None:
-            s.update(matrix_data=A.data, matrix_indices=A.indices, matrix_indptr=A.indptr)
+            s.update(matrix_data=A.data, matrix_indices=A.indices, matrix_indptr=A.indptr,
+                     joined_rows=self._joined[0], joined_sources=self._joined[1])
         return s
 
     def set_state(self, s):
@@ -186,6 +245,17 @@ class AMGConjugateGradient(DirectLU):
             n = s["matrix_indptr"].size - 1
             self._build(sp.csr_matrix((s["matrix_data"], s["matrix_indices"],
                                        s["matrix_indptr"]), shape=(n, n)))
+            rows = np.asarray(s.get("joined_rows", []), np.int64)
+            sources = np.asarray(s.get("joined_sources", []), np.int64)
+            if rows.size:
+                # a row joined later may have copied one joined earlier: copy from where
+                # that one's row came (rows are joined once, in this order)
+                origin = {}
+                for i, j in zip(rows.tolist(), sources.tolist()):
+                    origin[i] = origin.get(j, j)
+                self._set_first_prolongator(copy_rows(self._P[0], rows,
+                                                      np.array([origin[i] for i in rows])))
+                self._joined = (rows, sources)
         super().set_state(s)
 
 
