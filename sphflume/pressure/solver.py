@@ -217,7 +217,10 @@ class AMGConjugateGradient(DirectLU):
 
     def _join(self, A):
         """New unknowns into the first prolongator (and its transpose), remembered in
-        order so that a resumed run joins them the same way."""
+        order so that a resumed run joins them the same way. (A hierarchy of one level,
+        a small system solved densely, has no coarse space to join.)"""
+        if not self._P:
+            return
         P, rows, sources = join_new_rows(A, self._P[0])
         if rows.size:
             self._set_first_prolongator(P)
