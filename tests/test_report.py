@@ -111,3 +111,23 @@ def test_the_report_embeds_every_figure_and_every_number_is_its_source_s(study, 
     text = md.read_text()
     assert f"The runs of these parts took {walls:,.0f} s" in text
     assert "Not made yet, so not in this report: validation/paper/not-yet." in text
+
+
+def test_the_paper_is_quoted_only_beside_its_own_runs():
+    """One of the paper's cases stays the paper's at another dx, duration or start, not
+    in another channel or water; a user's case or another shipped one is not the paper's,
+    and a page of such runs is not titled a reproduction."""
+    from sphflume.case import load, shipped
+    from sphflume.report.page import of_paper
+    lam = shipped.path("laminar-d010")
+    assert of_paper(load(lam, ["numerics.dx=0.01", "run.t_end=5", "flow.start=plug"]))
+    assert not of_paper(load(lam, ["flow.depth=0.15"]))
+    assert not of_paper(load(shipped.path("tutorial")))
+
+
+def test_a_page_of_a_users_runs_quotes_no_paper(study, tmp_path):
+    out, _ = study  # the tutorial's dt series: a shipped case that is not the paper's
+    html, = write_report([str(out / "dt0.002")], tmp_path / "report")
+    text = html.read_text()
+    assert "<title>sphflume report</title>" in text
+    assert "<th>this run</th></tr>" in text  # no column of the paper's beside it

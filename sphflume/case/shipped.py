@@ -21,6 +21,13 @@ def path(name):
     return Path(str(p)) if p.is_file() else None
 
 
+def paper_cases():
+    """The names of the shipped cases that are the paper's own runs (cases/paper.csv), and
+    of the flume its convergence series are run in."""
+    rows = (_folder() / "paper.csv").read_text().splitlines()[1:]
+    return {r.split(",")[1].strip() for r in rows if r.strip()} | {"laminar-d020-developed"}
+
+
 def description(name):
     """The case's [case] description, or ''."""
     data = tomllib.loads(path(name).read_text())

@@ -150,9 +150,41 @@ def run_blocks(folder):
         ("particles lost", "particles_lost", None)])
     if case.flume.bed and s.data.get("recirculation", 0) is None:
         results.append(("recirculation", "none found", paper.TRENCH))
-    blocks.append(Table(("result", "this run", "Tan et al. (2015)"), results))
+    if of_paper(case):
+        blocks.append(Table(("result", "this run", "Tan et al. (2015)"), results))
+    else:  # a user's case: nothing of the paper's to stand beside it
+        blocks.append(Table(("result", "this run"), [r[:2] for r in results]))
     blocks += _run_figures(d, case, s)
     return blocks
+
+
+# what a run may change in one of the paper's cases and stay that case: its resolution,
+# its duration, its outputs and its start, not the channel, the water or the models
+SAME_RUN = ("numerics.", "run.", "output.", "flow.start", "flow.jitter")
+
+
+def of_paper(case):
+    """True if the case is one of the paper's runs (cases/paper.csv), changed at most in
+    its resolution, duration, outputs and start (and what follows from them): only then
+    does the report quote the paper beside it."""
+    source = shipped.path(case.case.name)
+    if case.case.name not in shipped.paper_cases() or source is None:
+        return False
+    try:
+        own = {k: v for k, _, v in differences(load(source), case) if k.startswith(SAME_RUN)}
+        return not differences(load(source, own), case)
+    except CaseError:
+        return False
+
+
+def folder_of_paper(folder):
+    """of_paper for a run folder, or for every run of a study folder."""
+    d = Path(folder)
+    if (d / "study.json").is_file():
+        runs = Source(folder, "study.json").data.get("runs", [])
+        return bool(runs) and all((d / r["folder"] / "case.toml").is_file()
+                                  and of_paper(load(d / r["folder"] / "case.toml")) for r in runs)
+    return of_paper(load(d / "case.toml"))
 
 
 def _against_shipped(case):

@@ -10,7 +10,7 @@ from pathlib import Path
 from .. import __version__
 from ..io import output
 from ..io.provenance import commit
-from .page import Figure, Heading, Num, Paragraph, Table, blocks_for
+from .page import Figure, Heading, Num, Paragraph, Table, blocks_for, folder_of_paper
 
 STYLE = """body{font-family:sans-serif;max-width:70em;margin:1em auto;padding:0 1em;color:#222}
 table{border-collapse:collapse;margin:0.5em 0}td,th{border:1px solid #ccc;padding:2px 8px;
@@ -73,6 +73,16 @@ def to_markdown(blocks, title, byline, figure_dir, page_dir):
     return "\n".join(lines) + "\n"
 
 
+def report_title(folders):
+    """The page's title: the paper reproduced only where its folders are the paper's runs."""
+    paper = [folder_of_paper(f) for f in folders]
+    if all(paper):
+        return "sphflume report: Tan et al. (2015) reproduced"
+    if any(paper):
+        return "sphflume report: Tan et al. (2015) reproduced, and other runs"
+    return "sphflume report"
+
+
 def write_report(folders, out_dir, markdown=None, command=None, missing=()):
     """report.html in out_dir (and the Markdown page `markdown`, its figures in
     figures/ beside it) for the run and study folders, naming the `missing` parts;
@@ -81,7 +91,7 @@ def write_report(folders, out_dir, markdown=None, command=None, missing=()):
     made = datetime.now(timezone.utc).strftime("%Y-%m-%d %H:%M UTC")
     byline = (f"Made {made} by sphflume {__version__} (commit {commit() or 'unknown'})"
               + (f" with `{command}`" if command else "") + ".")
-    title = "sphflume report: Tan et al. (2015) reproduced"
+    title = report_title(folders)
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     written = [out / "report.html"]
