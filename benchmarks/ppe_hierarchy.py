@@ -7,10 +7,13 @@ again with a hierarchy that is
   joined  the same, with the rows that became unknowns since the set-up joined to a
           neighbour's prolongator row (what the solver does).
 
-Prints one line per dx and hierarchy: the mean iterations to 1e-6 and the largest. The
-counts do not depend on the machine's load (unlike a time).
+each with smoothed aggregation at the strength thresholds --theta (0: pyamg's default,
+every coupling strong; 0.05: the solver's). Prints one line per dx, theta and hierarchy: the
+mean iterations to 1e-6, the largest, and the seconds its set-ups took. The counts do
+not depend on the machine's load (unlike a time).
 
     OPENBLAS_NUM_THREADS=1 python benchmarks/ppe_hierarchy.py [--dx 0.005 0.0025 0.00125]
+        [--theta 0 0.05]
 """
 
 import argparse
@@ -19,6 +22,7 @@ import os
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
 import numpy as np  # noqa: E402
+import pyamg  # noqa: E402
 
 from sphflume import case as C  # noqa: E402
 from sphflume.pressure.solver import AMGConjugateGradient  # noqa: E402
@@ -40,12 +44,22 @@ def capture(dx, skip, steps, dt):
     return systems
 
 
-def iterations(systems, how, every=20):
-    """CG iterations on each system with the hierarchy `how` (fresh, kept, joined)."""
-    counts, s = [], None
+def smoothed_aggregation(theta):
+    def make(A):
+        return pyamg.smoothed_aggregation_solver(A, symmetry="symmetric", max_coarse=500,
+                                                 strength=("symmetric", {"theta": theta}))
+    return make
+
+
+def iterations(systems, how, theta, every=20):
+    """CG iterations on each system with the hierarchy `how` (fresh, kept, joined), and
+    the set-ups' seconds."""
+    counts, s, setup = [], None, 0.0
     for k, (A, b, x0) in enumerate(systems):
         if how == "fresh" or k % every == 0:
+            setup += s.setup_seconds if s is not None else 0.0
             s = AMGConjugateGradient(tol=1e-6, maxiter=500)
+            s.make_hierarchy = smoothed_aggregation(theta)
             s._build(A)
         else:
             s._hierarchy.set_finest(A)
@@ -56,7 +70,7 @@ def iterations(systems, how, every=20):
             x0 = None  # the solver's own rule for the warm start
         x = np.zeros_like(b) if x0 is None else np.array(x0, float)
         counts.append(H.solve(b, x, 1e-6, 500)[0])
-    return np.array(counts)
+    return np.array(counts), setup + s.setup_seconds
 
 
 def main():
@@ -65,13 +79,17 @@ def main():
     ap.add_argument("--skip", type=int, default=60, help="steps before the capture")
     ap.add_argument("--steps", type=int, default=40, help="systems captured")
     ap.add_argument("--dt", type=float, default=2e-3)
+    ap.add_argument("--theta", type=float, nargs="+", default=[0.0, 0.05])
+    ap.add_argument("--hierarchy", nargs="+", default=["fresh", "kept", "joined"])
     a = ap.parse_args()
     for dx in a.dx:
         systems = capture(dx, a.skip, a.steps, a.dt)
-        for how in ("fresh", "kept", "joined"):
-            its = iterations(systems, how)
-            print(f"dx={dx} rows={systems[0][0].shape[0]} hierarchy={how} "
-                  f"cg_iterations_mean={its.mean():.2f} max={its.max()}", flush=True)
+        for theta in a.theta:
+            for how in a.hierarchy:
+                its, setup = iterations(systems, how, theta)
+                print(f"dx={dx} rows={systems[0][0].shape[0]} theta={theta} hierarchy={how} "
+                      f"cg_iterations_mean={its.mean():.2f} max={its.max()} "
+                      f"setup_s={setup:.2f}", flush=True)
 
 
 if __name__ == "__main__":

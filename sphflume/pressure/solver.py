@@ -25,8 +25,15 @@ class PPEError(RuntimeError):
             f"after {iterations} iterations (tolerance {tol:.1e})")
 
 
+# couplings weaker than this fraction of the diagonal's geometric mean are not strong:
+# on laminar-d010's systems CG then takes 4.8 iterations a step instead of 7.3 (dx =
+# 0.005; `python benchmarks/ppe_hierarchy.py`, docs/performance.md), for set-ups 1.2x as long
+STRENGTH_THETA = 0.05
+
+
 def _smoothed_aggregation(A):
-    return pyamg.smoothed_aggregation_solver(A, symmetry="symmetric", max_coarse=500)
+    return pyamg.smoothed_aggregation_solver(A, symmetry="symmetric", max_coarse=500,
+                                             strength=("symmetric", {"theta": STRENGTH_THETA}))
 
 
 def _ruge_stuben(A):
