@@ -264,6 +264,12 @@ def _csr_tuples(matrices):
     return tuple(zip(*(_csr(M) for M in matrices)))
 
 
+def _first_replaced(tuples, M):
+    """The (indptr, indices, data) tuples of a hierarchy's levels with the first level's
+    arrays those of M."""
+    return tuple((a,) + t[1:] for a, t in zip(_csr(M), tuples))
+
+
 class Hierarchy:
     """The level operators of a pyamg hierarchy in the form pcg() reads, with the
     finest level's matrix replaceable between set-ups."""
@@ -285,17 +291,12 @@ class Hierarchy:
 
     def set_finest(self, A):
         """The current matrix on the finest level (the coarse ones stay those of the set-up)."""
-        ip, ix, dat = _csr(A)
-        self.A_ip, self.A_ix, self.A_dat = ((ip,) + self.A_ip[1:], (ix,) + self.A_ix[1:],
-                                            (dat,) + self.A_dat[1:])
+        self.A_ip, self.A_ix, self.A_dat = _first_replaced((self.A_ip, self.A_ix, self.A_dat), A)
 
     def set_first_prolongator(self, P, R):
         """The prolongator and restriction between the finest and the next level."""
-        for name, M in (("P", P), ("R", R)):
-            ip, ix, dat = _csr(M)
-            setattr(self, f"{name}_ip", (ip,) + getattr(self, f"{name}_ip")[1:])
-            setattr(self, f"{name}_ix", (ix,) + getattr(self, f"{name}_ix")[1:])
-            setattr(self, f"{name}_dat", (dat,) + getattr(self, f"{name}_dat")[1:])
+        self.P_ip, self.P_ix, self.P_dat = _first_replaced((self.P_ip, self.P_ix, self.P_dat), P)
+        self.R_ip, self.R_ix, self.R_dat = _first_replaced((self.R_ip, self.R_ix, self.R_dat), R)
 
     def residual_norm(self, b, x):
         """|b - A x| on the finest level, on all threads."""

@@ -357,9 +357,9 @@ def _part_row(folder):
         runs = st.data.get("runs", [])
         first = Source(d / runs[0]["folder"], "summary.json") if runs else st
         done = sum(r.get("status") == "finished" for r in runs)
-        return (str(d), f"{st.data.get('kind')} of {Path(str(st.data.get('plan', {}).get('case'))).stem}",
-                f"{done} of {len(runs)} runs finished", first.num("provenance.commit") or "",
-                st.num("runs_wall_time_s") or "")
+        case = Path(str(st.data.get("plan", {}).get("case"))).stem
+        return (str(d), f"{st.data.get('kind')} of {case}", f"{done} of {len(runs)} runs finished",
+                first.num("provenance.commit") or "", st.num("runs_wall_time_s") or "")
     s = Source(folder, "summary.json")
     return (str(d), f"run of {s.data.get('case')}", s.data.get("status", "?"),
             s.num("provenance.commit") or "", s.num("wall_time_s") or "")
