@@ -35,9 +35,11 @@ def test_radiating_outflow_passes_the_wave_flux(dz, channel_case):
     eta = sim.outflow.outlet_depth(sim.parts)
     assert abs(eta - (c.flow.depth + dz)) < 1e-9
     q_in = sim.inflow.discharge(0.0)
-    expect = q_in + math.sqrt(c.fluid.gravity * c.flow.depth) * dz
+    # the wave's flux, and the tailgate's first 1e-3 s of integral
+    expect = q_in + math.sqrt(c.fluid.gravity * c.flow.depth) * dz * (
+        1 + 1e-3 / sim.outflow.t_integral)
     assert abs(sim.outflow.target_discharge(sim.parts, q_in, 1e-3) - expect) < 1e-6 * q_in
-    sim.outflow.eta = None  # the first call again, for update()
+    sim.outflow.eta, sim.outflow.held = None, 0.0  # the first call again, for update()
     sim.outflow.update(sim.parts, q_in, 1e-3)
     P = sim.parts
     # the outflow columns carry q_in + sqrt(g d) (eta - D), row by row
@@ -87,13 +89,37 @@ def test_radiating_depth_is_low_passed_over_the_transit_time(channel_case):
     assert abs((out.eta - c.flow.depth) - 0.004 * 1e-3 / out.tau) < 1e-9
 
 
+def test_the_tailgate_integral_grows_with_a_standing_offset_and_is_bounded(channel_case):
+    """A level held 2 mm above D adds c x 2 mm x t / T_i to the discharge (the proportional
+    part alone leaves such an offset standing), up to 5% of the depth; it survives a
+    checkpoint."""
+    c = channel_case(outflow={"velocity": "radiating"})
+    sim = Simulation(c)
+    out, q_in = sim.outflow, sim.inflow.discharge(0.0)
+    _lift_outlet(sim, 0.002)
+    out.target_discharge(sim.parts, q_in, 1e-3)  # eta takes the lifted depth
+    out.held = 0.0
+    for _ in range(100):
+        q = out.target_discharge(sim.parts, q_in, 0.01)
+    assert abs(out.held - 0.002 * 1.0 / out.t_integral) < 1e-12
+    assert abs(q - q_in - out.c_wave * (0.002 + out.held)) < 1e-12
+    assert abs(out.t_integral - 4 * out.x_out / out.c_wave) < 1e-12
+    twin = Simulation(c).outflow
+    twin.set_state(out.state())
+    assert twin.held == out.held
+    for _ in range(10):
+        out.target_discharge(sim.parts, q_in, 100.0)
+    assert out.held == 0.05 * c.flow.depth
+
+
 def test_the_radiating_outflow_holds_the_tailwater_level_it_is_given(channel_case):
     """outflow.level 1 cm above the uniform flow's: on the initial water the outflow
     drains less than the inflow feeds, by sqrt(g d) x 1 cm, until the level stands there."""
     c = channel_case(outflow={"velocity": "radiating", "level": 0.11})
     sim = Simulation(c)
     q_in = sim.inflow.discharge(0.0)
-    expect = q_in - math.sqrt(abs(c.gvec[1]) * c.flow.depth) * 0.01
+    expect = q_in - math.sqrt(abs(c.gvec[1]) * c.flow.depth) * 0.01 * (
+        1 + 1e-3 / sim.outflow.t_integral)
     assert abs(sim.outflow.target_discharge(sim.parts, q_in, 1e-3) - expect) < 1e-9
 
 

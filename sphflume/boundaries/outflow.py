@@ -93,9 +93,14 @@ class ExtrapolatedOutflow(FrozenOutflow):
 
 class RadiatingOutflow(ExtrapolatedOutflow):
     """outflow.velocity = 'radiating': the extrapolated rows scaled to the discharge
-    q_in + sqrt(g d) (eta - D), eta the depth just upstream and D = outflow.level - bed
-    the tailwater depth (Sommerfeld's condition for the long wave: its flux perturbation
-    is c eta'), so that long waves leave the flume and the water stands at the level."""
+    q_in + c (eta - D) + c J, eta the depth just upstream, D = outflow.level - bed the
+    tailwater depth and c = sqrt(g d). The c (eta - D) part is Sommerfeld's condition for
+    the long wave (its flux perturbation is c eta'), so that long waves leave the flume.
+    J = int (eta - D) dt / T_i is the tailgate's slow hand: the rows' discharge is not
+    the flux that crosses x_out (the fluid there lags them), and the proportional part
+    alone left the level 1.1 mm above D at dx = 0.01 (0.3 mm at 0.005, laminar-d010);
+    J grows until eta = D. T_i = 4 L / c damps the flume's storage L deta/dt = q_in -
+    q_out critically."""
 
     def __init__(self, case, geometry):
         super().__init__(case, geometry)
@@ -106,8 +111,13 @@ class RadiatingOutflow(ExtrapolatedOutflow):
         # raw per-step value jumps by up to 1 mm when a column enters or leaves it
         # (measured: 2% rms, 8.5% max of q a step at dx = 0.01)
         self.tau = self.window / self.c_wave
+        self.t_integral = 4 * geometry.x_out / self.c_wave
         self.eta = None
+        self.held = 0.0  # J (m)
         self.tailwater = case.outflow.level - self.yb  # the depth the outflow holds
+        # J is kept within 5% of the depth: a start far from the level (a plug, a dry
+        # outlet) must not wind it up
+        self.held_limit = 0.05 * case.flow.depth
 
     def outlet_depth(self, parts):
         """Depth just upstream of x_out: the mean over columns of width dx (within
@@ -130,10 +140,14 @@ class RadiatingOutflow(ExtrapolatedOutflow):
             self.eta = eta
         else:
             self.eta += min(1.0, dt / self.tau) * (eta - self.eta)
-        return q_in + self.c_wave * (self.eta - self.tailwater)
+        rise = self.eta - self.tailwater
+        self.held = float(np.clip(self.held + dt * rise / self.t_integral,
+                                  -self.held_limit, self.held_limit))
+        return q_in + self.c_wave * (rise + self.held)
 
     def state(self):
-        return dict(deleted=self.deleted, eta=self.eta)
+        return dict(deleted=self.deleted, eta=self.eta, held=self.held)
 
     def set_state(self, s):
         self.deleted, self.eta = int(s["deleted"]), s["eta"]
+        self.held = float(s.get("held", 0.0))
