@@ -251,9 +251,11 @@ class OutflowSection:
                       "'extrapolated' (row-wise zero gradient from the fluid upstream, no row "
                       "running backwards, scaled to the inflow discharge; a long wave reflects "
                       "from it as from a wall) or "
-                      "'radiating' (the same shape, discharge q_in + sqrt(g d) (eta - "
-                      "level) from the depth eta just upstream, so that long waves leave the "
-                      "flume and the water stands at outflow.level there)")
+                      "'radiating' (the same shape, discharge q_in + c (eta - D) + c J "
+                      "from the depth eta just upstream, c = sqrt(g d), D the tailwater "
+                      "depth of outflow.level: long waves leave the flume, and the integral "
+                      "J of eta - D over 4 L / c, a tailgate's slow hand, holds the water at "
+                      "outflow.level there)")
     level: float | None = F(None, "elevation (flume frame) of the tailwater surface the "
                             "'radiating' outflow holds just upstream of x_out, as a flume's "
                             "tailgate sets it; default: the uniform flow's, the bed at x_out "
