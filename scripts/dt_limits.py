@@ -1,6 +1,7 @@
 """What sets the adaptive step of a developed run: continue it for some steps and count
 which limit bound each step (CFL, force, viscous, the cap), with the largest fluid
-accelerations (u_t+1 - u_t)/dt and where they sit along the flume.
+accelerations (u_t+1 - u_t)/dt and where they sit: along the flume, and the heights
+(flume frame) of those within 0.1 m of its end and of the others.
 
     python scripts/dt_limits.py RUN [--steps 400] [--set numerics.dt_max=5e-3]
 
@@ -43,7 +44,7 @@ def main():
     run = Path(a.run)
     sim = Simulation(C.load(run / "case.toml", a.set))
     checkpoint.load(run / "checkpoint.npz", sim)
-    bound, acc, where, steps, force = Counter(), [], [], [], []
+    bound, acc, where, steps, force, height = Counter(), [], [], [], [], []
     x_end = sim.geometry.x_max
     for _ in range(a.steps):
         P = sim.parts
@@ -55,6 +56,7 @@ def main():
         a_fl = np.hypot(*(P.vel[fl] - u0).T) / dt
         top = fl[np.argsort(a_fl)[-3:]]
         where += (x_end - P.pos[top, 0]).tolist()
+        height += P.pos[top, 1].tolist()
         acc.append(sim.acc_max)
         lim = limits(sim)
         bound[min(lim, key=lim.get)] += 1
@@ -70,6 +72,12 @@ def main():
     d = np.array(where)
     print(f"the three largest each step: {np.mean(d < 0.27):.0%} within 0.27 m of the end of "
           f"the flume, {np.mean(d > x_end - 0.3):.0%} within 0.3 m of the inlet")
+    y = np.array(height)
+    for name, m in (("within 0.1 m of the end", d < 0.1), ("the others", d >= 0.1)):
+        if m.any():
+            q = np.percentile(y[m], [10, 50, 90])
+            print(f"  {name} ({m.mean():.0%}): height (m) 10th percentile {q[0]:.4f}, "
+                  f"median {q[1]:.4f}, 90th {q[2]:.4f}")
 
 
 if __name__ == "__main__":
