@@ -61,10 +61,12 @@ validation/paper/%/summary.json: | $(VENV)/.installed
 validation/extension/%/summary.json: | $(VENV)/.installed
 	$(call CASE_PART,extension,$*)
 
-# averaged over 20-32 s: a 4-s window leaves the finer difference within twice its noise
+# averaged over 20-32 s: a 4-s window leaves the finer difference within twice its noise.
+# One run at a time on both threads: the dx = 0.0025 run (40,000 particles, more than the
+# L3 cache holds) ran 2.4x as fast as on 1 thread beside another run (docs/studies.md)
 validation/paper-dx/convergence.json: | $(VENV)/.installed
 	$(STUDY) convergence $(DEV) --dx 0.01 0.005 0.0025 --set run.t_end=32 \
-	  --set output.average_window=12 --out results/paper-dx
+	  --set output.average_window=12 --threads-per-run 2 --out results/paper-dx
 	$(KEEP) results/paper-dx validation/paper-dx
 
 # the paper's steps on the steady flow (restarted from the dx = 0.005 run at 32 s)
@@ -93,7 +95,8 @@ validation/paper-dt-wave/convergence.json: | $(VENV)/.installed
 validation/paper-turbulent-dx/convergence.json: | $(VENV)/.installed
 	$(STUDY) convergence cases/turbulent-d040.toml --dx 0.02 0.01 0.005 \
 	  --set flume.length=2 --set numerics.dt=1e-3 --set run.t_end=15 \
-	  --set output.average_window=5 --set output.vtu=false --out results/paper-turbulent-dx
+	  --set output.average_window=5 --set output.vtu=false --threads-per-run 2 \
+	  --out results/paper-turbulent-dx
 	$(KEEP) results/paper-turbulent-dx validation/paper-turbulent-dx
 
 # docs/validation.md from the parts kept in validation/ (those that are there)
