@@ -131,3 +131,25 @@ def test_a_page_of_a_users_runs_quotes_no_paper(study, tmp_path):
     text = html.read_text()
     assert "<title>sphflume report</title>" in text
     assert "<th>this run</th></tr>" in text  # no column of the paper's beside it
+
+
+def test_an_interrupted_invocation_is_named_and_leaves_the_studys_time_unknown(study, tmp_path):
+    """A study stopped mid-run (its first invocation killed, the runs finished by a later
+    one or a resume) records no time for that invocation: the study's wall time is then
+    unknown, not the sum of the others, and the page says the invocation was interrupted."""
+    import shutil
+
+    from sphflume.report.page import study_blocks
+    src, _ = study
+    out = tmp_path / "tutorial-dt"
+    shutil.copytree(src, out)
+    rec = json.loads((out / "study.json").read_text())
+    killed = dict(started="2026-12-24T00:03:31Z", runs_made=["dt0.004"], workers=2,
+                  scheduler="tcp://127.0.0.1:1", threads_per_run=1)  # no wall_time_s
+    rec["invocations"].insert(0, killed)
+    (out / "study.json").write_text(json.dumps(rec))
+    record = make_study(rec["plan"], out, echo=lambda s: None)  # every run finished: none made
+    assert record["wall_time_s"] is None
+    assert record["runs_wall_time_s"] > 0
+    text = " ".join(str(getattr(b, "text", "")) for b in study_blocks(out))
+    assert "1 started on 2 Dask worker(s) of tcp://127.0.0.1:1, 1 thread(s) a run, interrupted" in text

@@ -281,6 +281,15 @@ RUN_ROWS = [("L2 against the log law", "profile_l2_error_log_law"), ("fitted m",
             ("decay rate (1/s)", "standing_wave.decay_per_s")]
 
 
+def _invocation(i):
+    """What one invocation of a study made, and on what; an interrupted one left no time."""
+    where = (f"{i.get('workers')} Dask worker(s) of {i.get('scheduler')}, "
+             f"{i.get('threads_per_run')} thread(s) a run")
+    if "wall_time_s" not in i:
+        return f"{len(i['runs_made'])} started on {where}, interrupted"
+    return f"{len(i['runs_made'])} made on {where}, in {i['wall_time_s']:.0f} s"
+
+
 def study_blocks(folder):
     """The blocks of one study folder: its runs, its wall time and, for a convergence
     series, the order against the paper's with Figs. 8-10."""
@@ -288,10 +297,7 @@ def study_blocks(folder):
     st = Source(folder, "study.json")
     runs = st.data.get("runs", [])
     made = [i for i in st.data.get("invocations", []) if i.get("runs_made")]
-    how = "; ".join(f"{len(i['runs_made'])} made on {i.get('workers')} Dask worker(s) of "
-                    f"{i.get('scheduler')}, {i.get('threads_per_run')} thread(s) a run, in "
-                    f"{i.get('wall_time_s', 0):.0f} s"
-                    for i in made)
+    how = "; ".join(_invocation(i) for i in made)
     blocks = [Heading(f"Study {d.name} ({st.data.get('kind')})", f"study-{slug(d)}"),
               Paragraph(f"Case {st.data.get('plan', {}).get('case')}, {len(runs)} runs: "
                         f"{how or 'none made by the study'}.")]

@@ -76,8 +76,10 @@ def make_study(plan, out, scheduler=None, threads_per_run=1, workers=None, echo=
     # the study's own time, summed over the invocations that made runs, beside the
     # time the runs took each (their sum is what one after another would have cost
     # at the same threads a run)
-    record["wall_time_s"] = round(sum(i.get("wall_time_s", 0.0) for i in record["invocations"]
-                                      if i["runs_made"]), 3)
+    # (unknown when an invocation that made runs was interrupted: it left no time)
+    made = [i for i in record["invocations"] if i["runs_made"]]
+    record["wall_time_s"] = (round(sum(i["wall_time_s"] for i in made), 3)
+                             if all("wall_time_s" in i for i in made) else None)
     record["runs_wall_time_s"] = round(sum(e.get("wall_time_s", 0.0) for e in record["runs"]), 3)
     if plan["kind"] == "convergence" and all(e["status"] == "finished" for e in record["runs"]):
         record["convergence"] = write_convergence(out, runs, plan)
