@@ -118,8 +118,10 @@ def study(args):
               "runs' checkpoints", file=sys.stderr)
         return 130
     bad = [r for r in record["runs"] if r["status"] != "finished"]
+    wall = record["wall_time_s"]
+    wall = f"{wall:.1f} s" if wall is not None else "unknown (an invocation was interrupted)"
     print(f"sphflume study: {len(record['runs']) - len(bad)} of {len(record['runs'])} runs "
-          f"finished, wall {record['wall_time_s']:.1f} s (the runs' own wall times add up to "
+          f"finished, wall {wall} (the runs' own wall times add up to "
           f"{record['runs_wall_time_s']:.1f} s); {out}/study.json")
     for r in bad:
         print(f"sphflume study: {r['name']}: {r['status']} {r.get('error', '')}".rstrip(),

@@ -133,7 +133,8 @@ def test_a_page_of_a_users_runs_quotes_no_paper(study, tmp_path):
     assert "<th>this run</th></tr>" in text  # no column of the paper's beside it
 
 
-def test_an_interrupted_invocation_is_named_and_leaves_the_studys_time_unknown(study, tmp_path):
+def test_an_interrupted_invocation_is_named_and_leaves_the_studys_time_unknown(study, tmp_path,
+                                                                             capsys):
     """A study stopped mid-run (its first invocation killed, the runs finished by a later
     one or a resume) records no time for that invocation: the study's wall time is then
     unknown, not the sum of the others, and the page says the invocation was interrupted."""
@@ -150,6 +151,11 @@ def test_an_interrupted_invocation_is_named_and_leaves_the_studys_time_unknown(s
     (out / "study.json").write_text(json.dumps(rec))
     record = make_study(rec["plan"], out, echo=lambda s: None)  # every run finished: none made
     assert record["wall_time_s"] is None
+    from sphflume import cli
+    p = rec["plan"]
+    args = ["study", "convergence", p["case"], "--dt", *map(str, p["dt"]), "--out", str(out)]
+    assert cli.main(args + [a for kv in p["set"] for a in ("--set", kv)]) == 0  # no traceback
     assert record["runs_wall_time_s"] > 0
     text = " ".join(str(getattr(b, "text", "")) for b in study_blocks(out))
     assert "1 started on 2 Dask worker(s) of tcp://127.0.0.1:1, 1 thread(s) a run, interrupted" in text
+    assert "wall unknown (an invocation was interrupted)" in capsys.readouterr().out
