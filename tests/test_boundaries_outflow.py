@@ -11,9 +11,10 @@ from sphflume.simulation import Simulation
 
 
 def _lift_outlet(sim, dz):
-    """Lift the fluid just upstream of x_out by dz (the rows move, no water is added)."""
+    """Lift the fluid from the tailwater gauge to x_out by dz (the rows move, no water
+    is added)."""
     P, out = sim.parts, sim.outflow
-    near = (P.kind == FLUID) & (P.pos[:, 0] > out.x_out - max(0.1, 4 * sim.h))
+    near = (P.kind == FLUID) & (P.pos[:, 0] > out.x_out - 2 * max(0.1, 4 * sim.h))
     P.pos[near, 1] += dz
 
 
@@ -127,3 +128,18 @@ def test_a_tailwater_below_the_bed_is_refused(channel_case):
     from sphflume.case import CaseError
     with pytest.raises(CaseError, match="outflow.level"):
         channel_case(outflow={"level": -0.01})
+
+
+def test_the_tailwater_gauge_stands_upstream_of_the_outlets_drawdown(channel_case):
+    """The level is read over [x_out - 2W, x_out - W]: a surface drawn down over the
+    last W (the fluid accelerating into the outflow rows) does not move it."""
+    c = channel_case(outflow={"velocity": "radiating"})
+    sim = Simulation(c)
+    P, out = sim.parts, sim.outflow
+    assert out.window == max(0.1, 4 * c.h)
+    assert out.gauge == pytest.approx((out.x_out - 2 * out.window, out.x_out - out.window))
+    last = (P.kind == FLUID) & (P.pos[:, 0] > out.gauge[1])
+    P.pos[last, 1] -= 0.003
+    assert abs(out.outlet_depth(P) - c.flow.depth) < 1e-9
+    _lift_outlet(sim, 0.002)
+    assert abs(out.outlet_depth(P) - (c.flow.depth + 0.002)) < 1e-9

@@ -93,20 +93,27 @@ class ExtrapolatedOutflow(FrozenOutflow):
 
 class RadiatingOutflow(ExtrapolatedOutflow):
     """outflow.velocity = 'radiating': the extrapolated rows scaled to the discharge
-    q_in + c (eta - D) + c J, eta the depth just upstream, D = outflow.level - bed the
-    tailwater depth and c = sqrt(g d). The c (eta - D) part is Sommerfeld's condition for
+    q_in + c (eta - D) + c J, eta the depth at a gauge upstream of the outlet's
+    drawdown, D = outflow.level - bed the tailwater depth and c = sqrt(g d). The c (eta - D) part is Sommerfeld's condition for
     the long wave (its flux perturbation is c eta'), so that long waves leave the flume.
     J = int (eta - D) dt / T_i is the tailgate's slow hand: the rows' discharge is not
     the flux that crosses x_out (the fluid there lags them), and the proportional part
     alone left the level 1.1 mm above D at dx = 0.01 (0.3 mm at 0.005, laminar-d010);
     J grows until eta = D. T_i = 4 L / c damps the flume's storage L deta/dt = q_in -
-    q_out critically."""
+    q_out critically.
+
+    The gauge spans [x_out - 2 W, x_out - W], W = max(0.1 m, 4h), as a laboratory's
+    tailgate is set by a gauge upstream of the gate: the fluid accelerates into the
+    outflow rows (they lead it), so a laminar flow draws down over the last ~0.1 m
+    (0.36 mm at dx = 0.0025, 0.19 mm at 0.005, laminar-d020-developed over 20-32 s), and
+    a level held there lifted the channel upstream of it by that much at the finest dx."""
 
     def __init__(self, case, geometry):
         super().__init__(case, geometry)
         # long-wave speed (gravity normal to the bed)
         self.c_wave = float(np.sqrt(abs(case.gvec[1]) * case.flow.depth))
         self.window = max(0.1, 4 * case.h)
+        self.gauge = (geometry.x_out - 2 * self.window, geometry.x_out - self.window)
         # the depth is low-passed over the wave's transit time through the window: the
         # raw per-step value jumps by up to 1 mm when a column enters or leaves it
         # (measured: 2% rms, 8.5% max of q a step at dx = 0.01)
@@ -120,12 +127,12 @@ class RadiatingOutflow(ExtrapolatedOutflow):
         self.held_limit = 0.05 * case.flow.depth
 
     def outlet_depth(self, parts):
-        """Depth just upstream of x_out: the mean over columns of width dx (within
-        `window`) of the highest fluid particle, plus dx/2 (the initial top row
-        sits dx/2 below the surface d)."""
+        """Depth at the tailwater gauge: the mean over its columns of width dx of the
+        highest fluid particle, plus dx/2 (the initial top row sits dx/2 below the
+        surface d)."""
         x, y = parts.pos[:, 0], parts.pos[:, 1]
-        x0 = self.x_out - self.window
-        sel = (parts.kind == FLUID) & (x > x0) & (x <= self.x_out)
+        x0, x1 = self.gauge
+        sel = (parts.kind == FLUID) & (x > x0) & (x <= x1)
         if not sel.any():
             return self.tailwater
         col = np.floor((x[sel] - x0) / self.dx).astype(int)
