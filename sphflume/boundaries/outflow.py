@@ -94,8 +94,9 @@ class ExtrapolatedOutflow(FrozenOutflow):
 class RadiatingOutflow(ExtrapolatedOutflow):
     """outflow.velocity = 'radiating': the extrapolated rows scaled to the discharge
     q_in + c (eta - D) + c J, eta the depth at a gauge upstream of the outlet's
-    drawdown, D = outflow.level - bed the tailwater depth and c = sqrt(g d). The c (eta - D) part is Sommerfeld's condition for
-    the long wave (its flux perturbation is c eta'), so that long waves leave the flume.
+    drawdown, D = outflow.level - bed the tailwater depth and c = sqrt(g d). The
+    c (eta - D) part is Sommerfeld's condition for the long wave (its flux perturbation
+    is c eta'), so that long waves leave the flume.
     J = int (eta - D) dt / T_i is the tailgate's slow hand: the rows' discharge is not
     the flux that crosses x_out (the fluid there lags them), and the proportional part
     alone left the level 1.1 mm above D at dx = 0.01 (0.3 mm at 0.005, laminar-d010);
