@@ -62,21 +62,44 @@ def _nearest(dx, period):
     return dx - period * np.floor(dx / period + 0.5) if period > 0.0 else dx
 
 
+@njit(cache=True, inline="always")
+def _stencil(cx, nx, period):
+    """The x-range of cells around column cx (wrapped around if period > 0)."""
+    return (cx - 1, cx + 2) if period > 0.0 else (max(cx - 1, 0), min(cx + 2, nx))
+
+
 @njit(cache=True, parallel=True)
-def _pairs(x, y, cid, order, start, nx, ny, r2max, h, period, fill, indptr, jj, rx, ry, rr,
-           wij, fij):
-    """Visit the pairs within 2h through the 3x3 neighbouring cells (wrapped around in
-    x if period > 0): count them per particle (fill = False, returned) or write them
-    from indptr (fill = True)."""
+def _candidates(cid, start, nx, ny, period):
+    """How many particles the 3x3 cells around each particle hold: a bound on its
+    pairs, counted from the cells alone."""
+    n = cid.shape[0]
+    bound = np.zeros(n, np.uint64)
+    for a in prange(n):
+        cx = cid[a] % nx
+        cy = cid[a] // nx
+        lo, hi = _stencil(cx, nx, period)
+        s = np.uint64(0)
+        for ox in range(lo, hi):
+            for oy in range(max(cy - 1, 0), min(cy + 2, ny)):
+                c = (ox % nx) + nx * oy
+                s += start[c + 1] - start[c]
+        bound[a] = s
+    return bound
+
+
+@njit(cache=True, parallel=True)
+def _within(x, y, cid, order, start, nx, ny, r2max, period, slot, cand):
+    """The particles closer than 2h to each particle a, through the 3x3 neighbouring
+    cells, written to cand from slot[a]; returns their number per particle."""
     n = x.shape[0]
     cnt = np.zeros(n, np.uint64)
     for a in prange(n):
         cx = cid[a] % nx
         cy = cid[a] // nx
-        k = indptr[a] if fill else np.uint64(0)
+        k = slot[a]
         # x-major, as the particles are kept in memory (Simulation.reorder): the
         # neighbours then come in nearly ascending index order
-        lo, hi = (cx - 1, cx + 2) if period > 0.0 else (max(cx - 1, 0), min(cx + 2, nx))
+        lo, hi = _stencil(cx, nx, period)
         for ox in range(lo, hi):
             for oy in range(max(cy - 1, 0), min(cy + 2, ny)):
                 c = (ox % nx) + nx * oy
@@ -86,20 +109,30 @@ def _pairs(x, y, cid, order, start, nx, ny, r2max, h, period, fill, indptr, jj, 
                         continue
                     dx = _nearest(x[a] - x[b], period)
                     dy = y[a] - y[b]
-                    d2 = dx * dx + dy * dy
-                    if d2 >= r2max:
-                        continue
-                    if fill:
-                        r = np.sqrt(d2)
-                        jj[k] = b
-                        rx[k] = dx
-                        ry[k] = dy
-                        rr[k] = r
-                        wij[k] = w(r, h)
-                        fij[k] = dw(r, h) / r if r > 0.0 else 0.0
-                    k += np.uint64(1)
-        cnt[a] = k
+                    if dx * dx + dy * dy < r2max:
+                        cand[k] = b
+                        k += np.uint64(1)
+        cnt[a] = k - slot[a]
     return cnt
+
+
+@njit(cache=True, parallel=True)
+def _fill(x, y, h, period, slot, cand, indptr, jj, rx, ry, rr, wij, fij):
+    """The pair list from each particle's neighbours in cand: b, r_ab, |r_ab|, W, F."""
+    n = x.shape[0]
+    for a in prange(n):
+        for t in range(indptr[a + 1] - indptr[a]):
+            k = indptr[a] + t
+            b = cand[slot[a] + t]
+            dx = _nearest(x[a] - x[b], period)
+            dy = y[a] - y[b]
+            r = np.sqrt(dx * dx + dy * dy)
+            jj[k] = b
+            rx[k] = dx
+            ry[k] = dy
+            rr[k] = r
+            wij[k] = w(r, h)
+            fij[k] = dw(r, h) / r if r > 0.0 else 0.0
 
 
 def _x_cells(x, cell, period):
@@ -127,20 +160,18 @@ def find_neighbours(pos, h, period=0.0):
     ny = max(int((y.max() - ymin) / cell) + 1, 1)
     cid, order, start = _cells(x, y, cell_x, cell, xmin, ymin, nx, ny)
     r2max = cell * cell
-    e0, e1 = np.empty(0, np.uint32), np.empty(0)
-    cnt = _pairs(x, y, cid, order, start, nx, ny, r2max, h, period, False,
-                 np.zeros(1, np.uint64), e0, e1, e1, e1, e1, e1)
+    # one pass tests the distances (into slots sized by the cells' counts), one writes
+    # the pairs: each candidate is tested once
+    slot = np.zeros(x.shape[0] + 1, np.uint64)
+    np.cumsum(_candidates(cid, start, nx, ny, period), out=slot[1:])
+    cand = np.empty(int(slot[-1]), np.uint32)
+    cnt = _within(x, y, cid, order, start, nx, ny, r2max, period, slot, cand)
     indptr = np.zeros(x.shape[0] + 1, np.uint64)
     np.cumsum(cnt, out=indptr[1:])
     m = int(indptr[-1])
     jj = np.empty(m, np.uint32)
-    rx = np.empty(m)
-    ry = np.empty(m)
-    rr = np.empty(m)
-    wij = np.empty(m)
-    fij = np.empty(m)
-    _pairs(x, y, cid, order, start, nx, ny, r2max, h, period, True, indptr, jj, rx, ry, rr, wij,
-           fij)
+    rx, ry, rr, wij, fij = (np.empty(m) for _ in range(5))
+    _fill(x, y, h, period, slot, cand, indptr, jj, rx, ry, rr, wij, fij)
     return Neighbours(indptr, jj, rx, ry, rr, wij, fij, period)
 
 
