@@ -3,11 +3,12 @@ XSPH correction, Fickian shifting with a Taylor velocity correction, and the fil
 particle-scale surface waves."""
 
 import numpy as np
+from numba import njit, prange
 
 from . import operators as op
 from .free_surface import filter_surface_velocity, near_surface, surface_normal
 from .kernel import w
-from .particles import OUTFLOW
+from .particles import FLUID, OUTFLOW
 
 
 class Advection:
@@ -32,16 +33,11 @@ class Advection:
         dv, ds = op.xsph_and_shift(*f.args, nb.wij, nb.fij, self.m, f.rho, f.vol, unew, f.kind,
                                    surface_normal(nb, surf, f.normal, self.h, near),
                                    self.xsph, self.shifting, self.h, self.dx, dt, self.w_dx)
-        adv = 0.5 * (parts.vel + unew) + dv if self.trapezoidal else unew + dv
-        moving = fluid | (f.kind == OUTFLOW)
-        newpos = parts.pos + np.where(moving[:, None],
-                                      dt * np.where(fluid[:, None], adv, parts.vel), 0.0)
         G = None
         if self.shifting > 0:
             G = op.velocity_gradient(*f.args, nb.fij, f.vol, f.L, unew)
-            newpos += ds
-            unew[:, 0] += G[:, 0] * ds[:, 0] + G[:, 1] * ds[:, 1]
-            unew[:, 1] += G[:, 2] * ds[:, 0] + G[:, 3] * ds[:, 1]
+        newpos = _moved(parts.pos, parts.vel, unew, dv, ds, G if G is not None else
+                        np.zeros((1, 4)), f.kind, dt, self.trapezoidal, G is not None)
         if self.filter_rate > 0:
             grad = None
             if self.filter_u:
@@ -50,3 +46,27 @@ class Advection:
             filter_surface_velocity(nb, parts, unew, fluid & near, f.vol,
                                     min(1.0, self.filter_rate * dt), self.h, grad)
         return newpos
+
+
+@njit(cache=True, parallel=True)
+def _moved(pos, vel, unew, dv, ds, G, kind, dt, trapezoidal, shifted):
+    """New positions: the fluid by its advection velocity (u_t+1, or eq. 10's mean of
+    u_t and u_t+1, plus XSPH) and its shift, the outflow's particles at their own
+    velocity, the rest in place; with a shift (zero off the fluid), u_t+1 is carried
+    to the shifted position by its Taylor expansion (unew is changed)."""
+    out = np.empty_like(pos)
+    for a in prange(pos.shape[0]):
+        for c in range(2):
+            if kind[a] == FLUID:
+                adv = 0.5 * (vel[a, c] + unew[a, c]) if trapezoidal else unew[a, c]
+                out[a, c] = pos[a, c] + dt * (adv + dv[a, c])
+            elif kind[a] == OUTFLOW:
+                out[a, c] = pos[a, c] + dt * vel[a, c]
+            else:
+                out[a, c] = pos[a, c] + 0.0
+        if shifted:
+            out[a, 0] += ds[a, 0]
+            out[a, 1] += ds[a, 1]
+            unew[a, 0] += G[a, 0] * ds[a, 0] + G[a, 1] * ds[a, 1]
+            unew[a, 1] += G[a, 2] * ds[a, 0] + G[a, 3] * ds[a, 1]
+    return out

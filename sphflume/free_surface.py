@@ -3,6 +3,7 @@ rule, or the position divergence of Lee et al. 2008), their pressure, the surfac
 normal of the rows below it, and the filter of particle-scale surface waves."""
 
 import numpy as np
+from numba import njit, prange
 
 from . import operators as op
 from .kernel import w
@@ -17,14 +18,37 @@ def near_surface(nb, surf):
 def surface_normal(nb, surf, normal, h, near=None):
     """Unit surface normal at particles within a kernel of the free surface: the
     kernel-weighted mean of the free-surface particles' normals (0 elsewhere)."""
-    s = np.where(surf, 1.0, 0.0)
-    # 0 away from the surface: sum only where a surface particle is in reach
     if near is None:
         near = near_surface(nb, surf)
-    n = op.kernel_sums(nb, s * normal[:, 0], s * normal[:, 1], where=near)
-    n += (s * w(0.0, h))[:, None] * normal  # self term, same scale as the neighbours'
-    g = np.sqrt((n ** 2).sum(1))
-    return np.where(g[:, None] > 1e-12, n / np.maximum(g, 1e-300)[:, None], 0.0)
+    return _surface_normal(nb.indptr, nb.j, nb.wij, np.ascontiguousarray(surf, np.bool_),
+                           normal, np.ascontiguousarray(near, np.bool_), w(0.0, h))
+
+
+@njit(cache=True, parallel=True)
+def _surface_normal(indptr, jj, wij, surf, normal, near, w0):
+    """sum_b W_ab n_b over the surface particles b, the particle's own n_b W(0) added
+    if it is one (the same scale as the neighbours'), normalised; 0 away from the
+    surface (no surface particle in reach)."""
+    n = indptr.shape[0] - 1
+    out = np.zeros((n, 2))
+    for a in prange(n):
+        if not near[a]:
+            continue
+        nx = 0.0
+        ny = 0.0
+        for k in range(indptr[a], indptr[a + 1]):
+            b = jj[k]
+            if surf[b]:
+                nx += wij[k] * normal[b, 0]
+                ny += wij[k] * normal[b, 1]
+        if surf[a]:
+            nx += w0 * normal[a, 0]
+            ny += w0 * normal[a, 1]
+        g = np.sqrt(nx * nx + ny * ny)
+        if g > 1e-12:
+            out[a, 0] = nx / g
+            out[a, 1] = ny / g
+    return out
 
 
 class FreeSurface:
@@ -68,19 +92,47 @@ def filter_surface_velocity(nb, parts, vel, sel, vol, beta, h, grad=None):
     surface, where the plain mean is biased by h du/dy."""
     k = parts.kind
     fw = np.where((k == FLUID) | (k == OUTFLOW) | (k == INLET), vol, 0.0)
-    fw0 = fw * w(0.0, h)  # the self term
-    if grad is None:
-        s = op.kernel_sums(nb, fw, fw * vel[:, 1], where=sel)
-        den = np.maximum(s[:, 0] + fw0, 1e-300)
-        num = s[:, 1] + fw0 * vel[:, 1]
-        vel[sel, 1] += beta * (num[sel] / den[sel] - vel[sel, 1])
-        return
-    pos = parts.pos
-    s = op.kernel_sums(nb, fw, fw * vel[:, 0], fw * vel[:, 1], fw * pos[:, 0], fw * pos[:, 1],
-                   where=sel)
-    den = np.maximum(s[:, 0] + fw0, 1e-300)
-    # sums of f_b - f_a (the self term adds nothing to a difference)
-    d = (s[:, 1:] - s[:, :1] * np.column_stack([vel, pos])) / den[:, None]
-    du = d[:, 0] - grad[:, 0] * d[:, 2] - grad[:, 1] * d[:, 3]
-    vel[sel, 0] += beta * du[sel]
-    vel[sel, 1] += beta * d[sel, 1]
+    both = grad is not None
+    new = _filtered(nb.indptr, nb.j, nb.wij, fw, vel, parts.pos,
+                    grad if both else np.zeros((1, 4)), np.ascontiguousarray(sel, np.bool_),
+                    beta, w(0.0, h), both)
+    vel[sel] = new[sel]
+
+
+@njit(cache=True, parallel=True)
+def _filtered(indptr, jj, wij, fw, vel, pos, grad, sel, beta, w0, both):
+    """The filtered velocities at `sel` (vel elsewhere), from the sums over the
+    neighbours' weights fw_b W_ab of 1, u, v, x, y: read from vel before any is
+    changed."""
+    n = indptr.shape[0] - 1
+    out = vel.copy()
+    for a in prange(n):
+        if not sel[a]:
+            continue
+        s0 = 0.0
+        su = 0.0
+        sv = 0.0
+        sx = 0.0
+        sy = 0.0
+        for k in range(indptr[a], indptr[a + 1]):
+            b = jj[k]
+            c = wij[k] * fw[b]
+            s0 += c
+            sv += wij[k] * (fw[b] * vel[b, 1])
+            if both:
+                su += wij[k] * (fw[b] * vel[b, 0])
+                sx += wij[k] * (fw[b] * pos[b, 0])
+                sy += wij[k] * (fw[b] * pos[b, 1])
+        fw0 = fw[a] * w0  # the self term
+        den = max(s0 + fw0, 1e-300)
+        if not both:
+            out[a, 1] = vel[a, 1] + beta * ((sv + fw0 * vel[a, 1]) / den - vel[a, 1])
+            continue
+        # sums of f_b - f_a (the self term adds nothing to a difference)
+        du = (su - s0 * vel[a, 0]) / den
+        dv = (sv - s0 * vel[a, 1]) / den
+        ex = (sx - s0 * pos[a, 0]) / den
+        ey = (sy - s0 * pos[a, 1]) / den
+        out[a, 0] = vel[a, 0] + beta * (du - grad[a, 0] * ex - grad[a, 1] * ey)
+        out[a, 1] = vel[a, 1] + beta * dv
+    return out

@@ -4,9 +4,10 @@ kernel near the surface and the bed cannot distort the hydrostatic part. Without
 split (the paper's scheme) P_h = 0 and the PPE solves the whole pressure."""
 
 import numpy as np
+from numba import njit, prange
 
 from .kernel import w
-from .operators import kernel_sums
+from .particles import FLUID
 
 
 class Unsplit:
@@ -48,10 +49,21 @@ class HydrostaticSplit(Unsplit):
         loses that support smoothly and falls (kernel fill: 1 inside, 0.94 on a flat
         surface, V W(0) = 0.32 alone)."""
         vol = np.where(f.vol > 0, m / rho0, 0.0)
-        fill = kernel_sums(f.nb, vol)[:, 0] + vol * w(0.0, h)
-        support = np.clip((fill - 0.4) / 0.3, 0.0, 1.0)
-        fluid = f.fluid
-        acc[fluid, 1] -= self.gy * support[fluid]
+        _support(f.nb.indptr, f.nb.j, f.nb.wij, vol, w(0.0, h), f.kind, self.gy, acc)
+
+
+@njit(cache=True, parallel=True)
+def _support(indptr, jj, wij, vol, w0, kind, gy, acc):
+    """acc_y -= g_y clip((fill - 0.4) / 0.3, 0, 1) at the fluid, fill = sum_b V_b W_ab
+    (self included) with the rest volumes V_b."""
+    for a in prange(indptr.shape[0] - 1):
+        if kind[a] != FLUID:
+            continue
+        fill = 0.0
+        for k in range(indptr[a], indptr[a + 1]):
+            fill += wij[k] * vol[jj[k]]
+        fill += vol[a] * w0
+        acc[a, 1] -= gy * min(max((fill - 0.4) / 0.3, 0.0), 1.0)
 
 
 SPLITS = {False: Unsplit, True: HydrostaticSplit}  # pressure.hydrostatic
