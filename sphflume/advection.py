@@ -30,21 +30,16 @@ class Advection:
         nb, fluid = f.nb, f.fluid
         surf = f.surface & fluid
         near = near_surface(nb, surf)
-        dv, ds = op.xsph_and_shift(*f.args, nb.wij, nb.fij, self.m, f.rho, f.vol, unew, f.kind,
-                                   surface_normal(nb, surf, f.normal, self.h, near),
-                                   self.xsph, self.shifting, self.h, self.dx, dt, self.w_dx)
-        G = None
-        if self.shifting > 0:
-            G = op.velocity_gradient(*f.args, nb.fij, f.vol, f.L, unew)
-        newpos = _moved(parts.pos, parts.vel, unew, dv, ds, G if G is not None else
-                        np.zeros((1, 4)), f.kind, dt, self.trapezoidal, G is not None)
+        dv, ds, G = op.xsph_and_shift(*f.args, nb.wij, nb.fij, self.m, f.rho, f.vol, f.L, unew,
+                                      f.kind, surface_normal(nb, surf, f.normal, self.h, near),
+                                      self.xsph, self.shifting, self.h, self.dx, dt, self.w_dx)
+        shifted = self.shifting > 0
+        newpos = _moved(parts.pos, parts.vel, unew, dv, ds, G, f.kind, dt, self.trapezoidal,
+                        shifted)
         if self.filter_rate > 0:
-            grad = None
-            if self.filter_u:
-                grad = G if G is not None else op.velocity_gradient(*f.args, nb.fij, f.vol, f.L,
-                                                                    unew)
             filter_surface_velocity(nb, parts, unew, fluid & near, f.vol,
-                                    min(1.0, self.filter_rate * dt), self.h, grad)
+                                    min(1.0, self.filter_rate * dt), self.h,
+                                    G if self.filter_u else None)
         return newpos
 
 

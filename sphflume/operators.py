@@ -310,7 +310,7 @@ def velocity_gradient(indptr, jj, rx, ry, fij, vol, L, vel):
 
 
 @njit(cache=True, parallel=True)
-def xsph_and_shift(indptr, jj, rx, ry, wij, fij, m, rho, vol, vel, kind, surf_normal,
+def xsph_and_shift(indptr, jj, rx, ry, wij, fij, m, rho, vol, L, vel, kind, surf_normal,
                    eps, shift_a, h, dx, dt, w_dx):
     """Per FLUID particle: the XSPH velocity correction (Monaghan 1992),
     eps sum_b m_b/rho_ab (u_b - u_a) W_ab, and the Fickian shifting displacement
@@ -320,46 +320,63 @@ def xsph_and_shift(indptr, jj, rx, ry, wij, fij, m, rho, vol, vel, kind, surf_no
     particles at or near the free surface (surf_normal != 0) shift only along the
     surface (Lind et al. 2012): there grad C is mostly the kernel truncation, and its
     normal part would lift the rows below the surface into it.
-    The shift is capped at 0.2 dx."""
+    The shift is capped at 0.2 dx. In the same pass over the pairs, the corrected
+    velocity gradient G at every particle (as velocity_gradient), which carries the
+    velocity to the shifted position."""
     n = indptr.shape[0] - 1
     dv = np.zeros((n, 2))
     ds = np.zeros((n, 2))
+    G = np.empty((n, 4))
+    none = np.zeros(1, np.int8)
     for a in prange(n):
+        g = _velocity_gradient_sums(indptr, jj, rx, ry, fij, vol, vel, a, none, False)
+        G[a, 0] = L[a, 0] * g[0] + L[a, 1] * g[1]
+        G[a, 1] = L[a, 2] * g[0] + L[a, 3] * g[1]
+        G[a, 2] = L[a, 0] * g[2] + L[a, 1] * g[3]
+        G[a, 3] = L[a, 2] * g[2] + L[a, 3] * g[3]
         if kind[a] != FLUID:
             continue
-        xs = 0.0
-        ys = 0.0
-        cx = 0.0
-        cy = 0.0
-        for k in range(indptr[a], indptr[a + 1]):
-            b = jj[k]
-            c = m / (0.5 * (rho[a] + rho[b])) * wij[k]
-            xs += c * (vel[b, 0] - vel[a, 0])
-            ys += c * (vel[b, 1] - vel[a, 1])
-            q = wij[k] / w_dx
-            t = vol[b] * fij[k] * (1.0 + 0.2 * q * q * q * q)
-            cx += t * rx[k]
-            cy += t * ry[k]
-        dv[a, 0] = eps * xs
-        dv[a, 1] = eps * ys
-        if shift_a > 0.0:
-            d = shift_a * h * np.sqrt(vel[a, 0] ** 2 + vel[a, 1] ** 2) * dt
-            sx = -d * cx
-            sy = -d * cy
-            nx = surf_normal[a, 0]
-            ny = surf_normal[a, 1]
-            if nx != 0.0 or ny != 0.0:
-                dn = sx * nx + sy * ny
-                sx -= dn * nx
-                sy -= dn * ny
-            s = np.sqrt(sx * sx + sy * sy)
-            cap = 0.2 * dx
-            if s > cap:
-                sx *= cap / s
-                sy *= cap / s
-            ds[a, 0] = sx
-            ds[a, 1] = sy
-    return dv, ds
+        dv[a, 0], dv[a, 1], ds[a, 0], ds[a, 1] = _xsph_shift(
+            indptr, jj, rx, ry, wij, fij, m, rho, vol, vel, surf_normal, eps, shift_a, h, dx,
+            dt, w_dx, a)
+    return dv, ds, G
+
+
+@njit(cache=True, inline="always")
+def _xsph_shift(indptr, jj, rx, ry, wij, fij, m, rho, vol, vel, surf_normal, eps, shift_a, h,
+                dx, dt, w_dx, a):
+    """xsph_and_shift's XSPH correction and shift of particle a."""
+    xs = 0.0
+    ys = 0.0
+    cx = 0.0
+    cy = 0.0
+    for k in range(indptr[a], indptr[a + 1]):
+        b = jj[k]
+        c = m / (0.5 * (rho[a] + rho[b])) * wij[k]
+        xs += c * (vel[b, 0] - vel[a, 0])
+        ys += c * (vel[b, 1] - vel[a, 1])
+        q = wij[k] / w_dx
+        t = vol[b] * fij[k] * (1.0 + 0.2 * q * q * q * q)
+        cx += t * rx[k]
+        cy += t * ry[k]
+    sx = 0.0
+    sy = 0.0
+    if shift_a > 0.0:
+        d = shift_a * h * np.sqrt(vel[a, 0] ** 2 + vel[a, 1] ** 2) * dt
+        sx = -d * cx
+        sy = -d * cy
+        nx = surf_normal[a, 0]
+        ny = surf_normal[a, 1]
+        if nx != 0.0 or ny != 0.0:
+            dn = sx * nx + sy * ny
+            sx -= dn * nx
+            sy -= dn * ny
+        s = np.sqrt(sx * sx + sy * sy)
+        cap = 0.2 * dx
+        if s > cap:
+            sx *= cap / s
+            sy *= cap / s
+    return eps * xs, eps * ys, sx, sy
 
 
 @njit(cache=True, parallel=True)

@@ -29,7 +29,7 @@ def test_shifting_does_not_lift_the_rows_below_a_flat_surface(make_cloud):
     top = mid & (np.abs(y - y.max()) < 1e-9)
 
     def shift(surf_normal):
-        return op.xsph_and_shift(*cl.args, nb.wij, nb.fij, cl.m, cl.rho, cl.vol, vel, kind,
+        return op.xsph_and_shift(*cl.args, nb.wij, nb.fij, cl.m, cl.rho, cl.vol, cl.L, vel, kind,
                                  surf_normal, 0.0, 2.0, h, dx, 2e-3, w(dx, h))[1]
     ds = shift(surface_normal(nb, surf, normal, h))
     assert np.abs(ds[top, 1]).max() < 1e-12
