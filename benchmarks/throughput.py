@@ -36,6 +36,7 @@ import numba  # noqa: E402
 import numpy as np  # noqa: E402
 from threadpoolctl import threadpool_limits  # noqa: E402
 
+from sphflume import advection, free_surface, hydrostatic  # noqa: E402
 from sphflume import case as C  # noqa: E402
 from sphflume import operators  # noqa: E402
 from sphflume import simulation as sim_module  # noqa: E402
@@ -189,6 +190,11 @@ class TrafficCounter:
         self.bytes, self._undo = 0, []
         targets = [(operators, name) for name, f in vars(operators).items()
                    if hasattr(f, "py_func") and not name.startswith("_")]
+        # the passes that live beside their concept (the surface normal and filter, the
+        # hydrostatic support, the particle move)
+        targets += [(mod, name) for mod in (free_surface, hydrostatic, advection)
+                    for name, f in vars(mod).items()
+                    if hasattr(f, "py_func") and f.__module__ == mod.__name__]
         targets += [(step_fields_module, "find_neighbours"), (source_module, "density_at"),
                     (projection_module, "assemble")]
         for obj, attr in targets:
