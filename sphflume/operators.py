@@ -256,6 +256,23 @@ def wall_divergence(indptr, jj, rx, ry, fij, vol, L, vel, kind):
 
 
 @njit(cache=True, parallel=True)
+def source_divergence(indptr, jj, rx, ry, fij, vol, L, vel, kind):
+    """The divergence the PPE source takes, in one pass: the fluid's own (the trace of
+    the corrected gradient, as divergence), a wall particle's from the fluid only (as
+    wall_divergence), 0 at the other flowing particles (outflow, inlet, ghosts)."""
+    n = indptr.shape[0] - 1
+    out = np.zeros(n)
+    for a in prange(n):
+        if kind[a] == FLUID:
+            s = _velocity_gradient_sums(indptr, jj, rx, ry, fij, vol, vel, a, kind, False)
+            out[a] = (L[a, 0] * s[0] + L[a, 1] * s[1]) + (L[a, 2] * s[2] + L[a, 3] * s[3])
+        elif not _flowing(kind[a]):
+            s = _velocity_gradient_sums(indptr, jj, rx, ry, fij, vol, vel, a, kind, True)
+            out[a] = s[0] * L[a, 0] + s[1] * L[a, 1] + s[2] * L[a, 2] + s[3] * L[a, 3]
+    return out
+
+
+@njit(cache=True, parallel=True)
 def gradient_corrected(indptr, jj, rx, ry, fij, vol, L, f):
     """Kernel-gradient-corrected difference gradient, L_a sum_b V_b (f_b - f_a) grad W:
     exact for linear fields and free of the background-pressure error of eq. (15)."""

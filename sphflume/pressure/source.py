@@ -28,11 +28,7 @@ class DivergenceSource(DensitySource):
     (U_feed/dx behind it) and drive a spurious pressure ramp there."""
 
     def __call__(self, parts, f, ustar, dt):
-        nb = f.nb
-        div = op.divergence(*f.args, nb.fij, f.vol, f.L, ustar)
-        div = np.where(f.fluid, div, op.wall_divergence(*f.args, nb.fij, f.vol, f.L, ustar,
-                                                         f.kind))
-        return div / dt
+        return op.source_divergence(*f.args, f.nb.fij, f.vol, f.L, ustar, f.kind) / dt
 
 
 class MixedSource(DivergenceSource):
