@@ -359,6 +359,35 @@ def xsph_and_shift(indptr, jj, rx, ry, wij, fij, m, rho, vol, L, vel, kind, surf
     return dv, ds, G
 
 
+@njit(cache=True, parallel=True)
+def relative_shift_correction(indptr, jj, rx, ry, fij, vol, vel, ds, kind):
+    """numerics.shifting_correction = 'relative': the velocity change of a shifted
+    particle from its pairs' relative displacement,
+    du_a = sum_b Vbar_ab (u_b - u_a) ((dr_a - dr_b) / 2 . grad_a W_ab), at the fluid.
+    The Taylor correction grad u . dr_a is this plus a pair term in the pair's mean
+    displacement (dr_a + dr_b) / 2, which is symmetric in a and b: it changes the
+    momentum. Here each pair term is antisymmetric (Vbar_ab = (V_a + V_b) / 2), so the
+    fluid's momentum is conserved exactly; a uniform u and a coherent drift of the
+    rows (dr_a = dr_b) are left alone, and a lone shift gets half of Taylor's."""
+    n = indptr.shape[0] - 1
+    out = np.zeros((n, 2))
+    for a in prange(n):
+        if kind[a] != FLUID:
+            continue
+        sx = 0.0
+        sy = 0.0
+        for k in range(indptr[a], indptr[a + 1]):
+            b = jj[k]
+            dxr = 0.5 * (ds[a, 0] - ds[b, 0])
+            dyr = 0.5 * (ds[a, 1] - ds[b, 1])
+            c = 0.5 * (vol[a] + vol[b]) * fij[k] * (dxr * rx[k] + dyr * ry[k])
+            sx += c * (vel[b, 0] - vel[a, 0])
+            sy += c * (vel[b, 1] - vel[a, 1])
+        out[a, 0] = sx
+        out[a, 1] = sy
+    return out
+
+
 @njit(cache=True, inline="always")
 def _xsph_shift(indptr, jj, rx, ry, wij, fij, m, rho, vol, vel, surf_normal, eps, shift_a, h,
                 dx, dt, w_dx, a):

@@ -37,3 +37,45 @@ def test_shifting_does_not_lift_the_rows_below_a_flat_surface(make_cloud):
     own = shift(np.where(surf[:, None], normal, 0.0))
     assert np.abs(own[top, 1]).max() < 1e-12
     assert np.abs(own[second, 1]).min() > 0.005 * dx
+
+
+def test_relative_shift_correction_conserves_momentum_and_keeps_uniform_flow(make_cloud):
+    """numerics.shifting_correction = 'relative': on a disordered cloud with random
+    velocities and shifts the corrections sum to zero momentum (pair terms
+    antisymmetric), where Taylor's grad u . dr does not; a uniform velocity and a shift
+    shared by every particle (a coherent drift) are left unchanged."""
+    cl = make_cloud(20, 0.01, jitter=0.1, seed=3)
+    n = len(cl.pos)
+    rng = np.random.default_rng(7)
+    kind = np.zeros(n, np.int8)  # all FLUID
+    vel = rng.normal(size=(n, 2))
+    ds = rng.normal(scale=0.05 * cl.dx, size=(n, 2))
+    args = (*cl.args, cl.nb.fij, cl.vol)
+    du = op.relative_shift_correction(*args, vel, ds, kind)
+    scale = np.abs(du).sum(0)
+    assert np.all(np.abs(du.sum(0)) < 1e-12 * scale)
+    G = op.velocity_gradient(*cl.args, cl.nb.fij, cl.vol, cl.L, vel)
+    taylor = np.column_stack([G[:, 0] * ds[:, 0] + G[:, 1] * ds[:, 1],
+                              G[:, 2] * ds[:, 0] + G[:, 3] * ds[:, 1]])
+    assert np.all(np.abs(taylor.sum(0)) > 1e-3 * scale)  # the Taylor correction does not
+    uniform = np.tile([0.3, -0.1], (n, 1))
+    assert np.abs(op.relative_shift_correction(*args, uniform, ds, kind)).max() < 1e-15
+    drift = np.tile([0.02 * cl.dx, -0.01 * cl.dx], (n, 1))
+    assert np.abs(op.relative_shift_correction(*args, vel, drift, kind)).max() < 1e-15
+
+
+def test_relative_shift_correction_of_a_lone_shift_is_half_taylor(make_cloud):
+    """One particle shifted inside a linear shear u = (5 y, 0) on a lattice: its own
+    correction is half of Taylor's 5 dy (the other half goes to its neighbours, with the
+    opposite sign, so that the momentum is kept)."""
+    cl = make_cloud(20, 0.01)
+    n = len(cl.pos)
+    kind = np.zeros(n, np.int8)
+    vel = np.column_stack([5.0 * cl.pos[:, 1], np.zeros(n)])
+    a = int(np.argmin(np.abs(cl.pos - 0.1).sum(1)))
+    ds = np.zeros((n, 2))
+    ds[a] = [0.03 * cl.dx, 0.1 * cl.dx]
+    du = op.relative_shift_correction(*cl.args, cl.nb.fij, cl.vol, vel, ds, kind)
+    assert du[a, 0] == pytest.approx(0.5 * 5.0 * ds[a, 1], rel=0.02)
+    assert abs(du[a, 1]) < 1e-12
+    assert abs(du[:, 0].sum()) < 1e-12

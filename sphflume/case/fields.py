@@ -114,6 +114,10 @@ class NumericsSection:
     shifting: float = F(2.0, "Fickian particle shifting coefficient A, D = A h |u| dt (Skillen "
                         "et al. 2013), with a Taylor velocity correction; within a kernel of "
                         "the free surface only along it (Lind et al. 2012); 0 switches it off", "-", lo=0.0, hi=50.0)
+    shifting_correction: Literal["taylor", "relative"] = F(
+        "taylor", "velocity correction of a shifted particle: 'taylor' (u + grad u . dr; "
+                  "changes the momentum where rows drift) or 'relative' (its pairs' relative "
+                  "displacement only: conserves momentum; an extension, docs/method.md)")
     surface_filter: float = F(60.0, "relaxation rate of the particle-scale part of the vertical "
                               "velocity (v minus its kernel mean) within a kernel of the free "
                               "surface: a numerical damping of particle-scale surface waves, which "
