@@ -71,9 +71,10 @@ validation/paper-dx/convergence.json: | $(VENV)/.installed
 	$(KEEP) results/paper-dx validation/paper-dx
 
 # the interior scheme alone (an extension): laminar-d020's flow in a periodic 0.1-m flume,
-# 100 s from eq. (20), averaged over 80-100 s; the small runs are fastest on 1 thread each
+# 100 s from eq. (20), averaged over 80-100 s; the small runs are fastest on 1 thread each;
+# each run has a twin from a start 1% of dx off the lattice, whose difference is the noise
 validation/periodic-dx/convergence.json: | $(VENV)/.installed
-	$(STUDY) convergence cases/laminar-d020-periodic.toml --dx 0.01 0.005 0.0025 \
+	$(STUDY) convergence cases/laminar-d020-periodic.toml --dx 0.01 0.005 0.0025 --twins \
 	  --threads-per-run 1 --out results/periodic-dx
 	$(KEEP) results/periodic-dx validation/periodic-dx
 
