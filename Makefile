@@ -43,7 +43,7 @@ KEEP := $(BIN)/python scripts/keep_results.py
 STUDY := $(BIN)/sphflume study
 PAPER_CASES := $(shell tail -n +2 cases/paper.csv | cut -d, -f2)
 STUDIES := paper-dx paper-dt paper-dt-steady paper-dt-wave paper-turbulent-dx periodic-dx \
-           periodic-dt
+           periodic-dt periodic-relative-dx
 # the project's own method on the paper's cases, beside them (extensions)
 EXTENSIONS := trench
 paper: $(PAPER_CASES:%=validation/paper/%/summary.json) \
@@ -77,6 +77,13 @@ validation/periodic-dx/convergence.json: | $(VENV)/.installed
 	$(STUDY) convergence cases/laminar-d020-periodic.toml --dx 0.01 0.005 0.0025 --twins \
 	  --threads-per-run 1 --out results/periodic-dx
 	$(KEEP) results/periodic-dx validation/periodic-dx
+
+# the same series with the momentum-conserving shift correction (an extension)
+validation/periodic-relative-dx/convergence.json: | $(VENV)/.installed
+	$(STUDY) convergence cases/laminar-d020-periodic.toml --dx 0.01 0.005 0.0025 \
+	  --set numerics.shifting_correction=relative --threads-per-run 1 \
+	  --out results/periodic-relative-dx
+	$(KEEP) results/periodic-relative-dx validation/periodic-relative-dx
 
 # the paper's steps in the periodic flume (an extension), restarted from its dx = 0.005
 # run at 100 s and compared 20-30 s later: after a common restart each run relaxes towards
