@@ -239,33 +239,29 @@ def _velocity_gradient_sums(indptr, jj, rx, ry, fij, vol, vel, a, kind, fluid_on
     return s0, s1, s2, s3
 
 
-@njit(cache=True, parallel=True)
-def wall_divergence(indptr, jj, rx, ry, fij, vol, L, vel, kind):
-    """Divergence of u* at boundary particles seen from the fluid only: the corrected
-    trace of L sum_fluid V_b (u_b - u_a) (x) grad W. It measures the fluid's flux
-    towards the wall particle; the other walls (a piston sliding over a resting bed)
-    would otherwise enter as a spurious U_feed/dx divergence. 0 for fluid particles."""
-    n = indptr.shape[0] - 1
-    out = np.zeros(n)
-    for a in prange(n):
-        if _flowing(kind[a]):
-            continue
-        s = _velocity_gradient_sums(indptr, jj, rx, ry, fij, vol, vel, a, kind, True)
-        out[a] = s[0] * L[a, 0] + s[1] * L[a, 1] + s[2] * L[a, 2] + s[3] * L[a, 3]
-    return out
+@njit(cache=True, inline="always")
+def _corrected(L, a, s):
+    """The corrected gradient L_a s of particle a's sums s (_velocity_gradient_sums):
+    (du/dx, du/dy, dv/dx, dv/dy)."""
+    return (L[a, 0] * s[0] + L[a, 1] * s[1], L[a, 2] * s[0] + L[a, 3] * s[1],
+            L[a, 0] * s[2] + L[a, 1] * s[3], L[a, 2] * s[2] + L[a, 3] * s[3])
 
 
 @njit(cache=True, parallel=True)
 def source_divergence(indptr, jj, rx, ry, fij, vol, L, vel, kind):
     """The divergence the PPE source takes, in one pass: the fluid's own (the trace of
-    the corrected gradient, as divergence), a wall particle's from the fluid only (as
-    wall_divergence), 0 at the other flowing particles (outflow, inlet, ghosts)."""
+    the corrected gradient, as divergence); at a boundary particle, the divergence seen
+    from the fluid only, the corrected trace of L sum_fluid V_b (u_b - u_a) (x) grad W,
+    which measures the fluid's flux towards it (the other walls, a piston sliding over a
+    resting bed, would otherwise enter as a spurious U_feed/dx divergence); 0 at the
+    other flowing particles (outflow, inlet, ghosts)."""
     n = indptr.shape[0] - 1
     out = np.zeros(n)
     for a in prange(n):
         if kind[a] == FLUID:
-            s = _velocity_gradient_sums(indptr, jj, rx, ry, fij, vol, vel, a, kind, False)
-            out[a] = (L[a, 0] * s[0] + L[a, 1] * s[1]) + (L[a, 2] * s[2] + L[a, 3] * s[3])
+            g = _corrected(L, a, _velocity_gradient_sums(indptr, jj, rx, ry, fij, vol, vel, a,
+                                                         kind, False))
+            out[a] = g[0] + g[3]
         elif not _flowing(kind[a]):
             s = _velocity_gradient_sums(indptr, jj, rx, ry, fij, vol, vel, a, kind, True)
             out[a] = s[0] * L[a, 0] + s[1] * L[a, 1] + s[2] * L[a, 2] + s[3] * L[a, 3]
@@ -318,11 +314,8 @@ def velocity_gradient(indptr, jj, rx, ry, fij, vol, L, vel):
     out = np.empty((n, 4))
     none = np.zeros(1, np.int8)
     for a in prange(n):
-        s = _velocity_gradient_sums(indptr, jj, rx, ry, fij, vol, vel, a, none, False)
-        out[a, 0] = L[a, 0] * s[0] + L[a, 1] * s[1]
-        out[a, 1] = L[a, 2] * s[0] + L[a, 3] * s[1]
-        out[a, 2] = L[a, 0] * s[2] + L[a, 1] * s[3]
-        out[a, 3] = L[a, 2] * s[2] + L[a, 3] * s[3]
+        out[a, 0], out[a, 1], out[a, 2], out[a, 3] = _corrected(
+            L, a, _velocity_gradient_sums(indptr, jj, rx, ry, fij, vol, vel, a, none, False))
     return out
 
 
@@ -346,11 +339,8 @@ def xsph_and_shift(indptr, jj, rx, ry, wij, fij, m, rho, vol, L, vel, kind, surf
     G = np.empty((n, 4))
     none = np.zeros(1, np.int8)
     for a in prange(n):
-        g = _velocity_gradient_sums(indptr, jj, rx, ry, fij, vol, vel, a, none, False)
-        G[a, 0] = L[a, 0] * g[0] + L[a, 1] * g[1]
-        G[a, 1] = L[a, 2] * g[0] + L[a, 3] * g[1]
-        G[a, 2] = L[a, 0] * g[2] + L[a, 1] * g[3]
-        G[a, 3] = L[a, 2] * g[2] + L[a, 3] * g[3]
+        G[a, 0], G[a, 1], G[a, 2], G[a, 3] = _corrected(
+            L, a, _velocity_gradient_sums(indptr, jj, rx, ry, fij, vol, vel, a, none, False))
         if kind[a] != FLUID:
             continue
         dv[a, 0], dv[a, 1], ds[a, 0], ds[a, 1] = _xsph_shift(

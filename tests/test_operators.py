@@ -133,7 +133,7 @@ def _wall_and_fluid(lattice, dx=0.01, n=24):
     return pos, kind, nb, vol, L, rho
 
 
-def test_wall_divergence_sees_only_the_fluid_flux(lattice):
+def test_wall_divergence_of_the_source_sees_only_the_fluid_flux(lattice):
     pos, kind, nb, vol, L, _ = _wall_and_fluid(lattice)
     args = (nb.indptr, nb.j, nb.rx, nb.ry, nb.fij, vol, L)
     x = pos[:, 0]
@@ -143,14 +143,14 @@ def test_wall_divergence_sees_only_the_fluid_flux(lattice):
     vel = np.zeros((len(pos), 2))
     vel[(kind == WALL) & (x < 0.12), 0] = 0.13
     full = op.divergence(*args, vel)
-    rel = op.wall_divergence(*args, vel, kind)
+    rel = op.source_divergence(*args, vel, kind)
     assert np.abs(full[top & (np.abs(x - 0.12) < 0.02)]).max() > 1.0
     assert np.abs(rel[top]).max() < 1e-10
     # fluid moving along the wall: no flux into it
     vel = np.zeros((len(pos), 2))
     vel[kind == FLUID, 0] = 0.13
-    assert np.abs(op.wall_divergence(*args, vel, kind)[top]).max() < 1e-10
+    assert np.abs(op.source_divergence(*args, vel, kind)[top]).max() < 1e-10
     # fluid approaching the wall at 1 cm/s: a compression (negative) at the wall
     vel = np.zeros((len(pos), 2))
     vel[kind == FLUID, 1] = -0.01
-    assert (op.wall_divergence(*args, vel, kind)[top] < -0.1).all()
+    assert (op.source_divergence(*args, vel, kind)[top] < -0.1).all()
