@@ -104,6 +104,24 @@ def wave_figure(table, title):
     return fig
 
 
+def front_figure(table, experiments, title):
+    """A dam break's surge front Z = z / a against T = t sqrt(2 g / a) (front.csv),
+    with the experiments' points ({key: (label, (n, 2) array of T, Z)})."""
+    fig, ax = _subplots(figsize=(6, 4))
+    ax.plot(table["T"], table["Z"], "-", lw=1.4, label="sphflume")
+    for (name, data), mark in zip(experiments.values(), "os^"):
+        ax.plot(data[:, 0], data[:, 1], mark, mfc="none", ms=5, label=name)
+    ax.set_xlabel("T = t sqrt(2 g / a)")
+    ax.set_ylabel("Z = z / a, the front on the bed")
+    ax.set_xlim(0, float(table["T"].max()))
+    ax.set_ylim(0.9, float(table["Z"].max()) * 1.05)
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8)
+    _title(ax, title, width=80)
+    fig.tight_layout()
+    return fig
+
+
 def _bed_region(ax, bx, by, bottom):
     """The solid below the bed line, drawn to `bottom`."""
     ax.fill_between(bx, by, bottom, color=BED_COLOUR, lw=0, zorder=3)

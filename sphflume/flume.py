@@ -157,6 +157,11 @@ class Tank(Closed):
     def side_walls(self, pts):
         return (pts[:, 0] < 0) | (pts[:, 0] > self.length)
 
+    def water(self, pts):
+        """The whole tank, or a dam break's column at the upstream wall."""
+        a = self.case.flow.column_width
+        return np.ones(pts.shape[0], bool) if a is None else pts[:, 0] < a
+
     def start_velocity(self):
         return 0.0
 

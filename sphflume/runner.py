@@ -54,7 +54,8 @@ class RestartError(ValueError):
 OUTPUTS = ("summary.json", "checkpoint.npz", "checkpoint.prev.npz", "history.csv", "particles.pvd",
            "profile.csv", "run.log", "profile.png", "particles.png", "probes.csv",
            "water_level.csv", "sections.png", "flow_field.png", "flow_field.npz",
-           "inflow_pressure.csv", "inflow_pressure.png", "stress_budget.csv", "wave.csv", "wave.png")
+           "inflow_pressure.csv", "inflow_pressure.png", "stress_budget.csv", "wave.csv", "wave.png",
+           "front.csv", "front.png")
 
 
 def prepare_folder(case, out, resume, force):
@@ -136,8 +137,8 @@ class Runner:
             self.sampler.restore(self.st["sampler"])
         elif restart is not None:
             _restart(self.sim, restart, self.case, self.st)
-        if not resume and self.series.wave:
-            self.sample_wave()  # A(0)
+        if not resume and self.series.transient:
+            self.sample_transient()  # its t = 0
         self.summary = dict(case=self.case.case.name, status="running", output_dir=str(self.out))
         output.write_json(self.out / "summary.json", self.summary)
 
@@ -171,16 +172,19 @@ class Runner:
             st.setdefault(key, []).extend(rows)
             if st[key]:
                 output.write_rows(self.out / name, st[key])
-        self.write_wave()
+        self.write_transient()
 
-    def sample_wave(self):
-        """A standing wave's amplitude at every step: its phase error in dt is what a
-        time-step series measures, so it is not left to the output interval."""
-        self.st.setdefault("waves", []).extend(self.series.wave_rows(self.sim.t, self.sim.parts))
+    def sample_transient(self):
+        """A transient's record at every step (a standing wave's amplitude, whose phase
+        error in dt is what a time-step series measures; a dam break's front), not left
+        to the output interval."""
+        tr = self.series.transient
+        self.st.setdefault(tr.key, []).extend(self.series.transient_rows(self.sim.t, self.sim.parts))
 
-    def write_wave(self):
-        if self.st.get("waves"):
-            output.write_rows(self.out / "wave.csv", self.st["waves"])
+    def write_transient(self):
+        tr = self.series.transient
+        if tr and self.st.get(tr.key):
+            output.write_rows(self.out / tr.file, self.st[tr.key])
 
     def snapshot(self):
         """history.csv, and the state as VTU (ParaView) and npz (numpy)."""
@@ -225,8 +229,8 @@ class Runner:
                     dt = sim.step()
                     self.st["particle_steps"] += sim.n_active
                     self.sampler.maybe_sample(sim)
-                    if self.series.wave:
-                        self.sample_wave()
+                    if self.series.transient:
+                        self.sample_transient()
                     progress.stepped(sim, dt)
             except KeyboardInterrupt:
                 return "interrupted", stop[0] or "Ctrl-C"
@@ -238,7 +242,7 @@ class Runner:
         """The end state (checkpoint and snapshot, or the failing state for ParaView
         beside the last good checkpoint) and summary.json."""
         sim = self.sim
-        self.write_wave()
+        self.write_transient()
         if status != "failed":
             self.save_checkpoint()  # the end state, so `resume --t-end` goes on from here
             if self.case.output.vtu:

@@ -39,9 +39,10 @@ class Simulation:
                                      self.bed, self.inflow, self.split)
         self.advection = Advection(case)
         self.time_step = self.adaptive_step if case.numerics.dt == "auto" else self.fixed_step
-        self.escaped = {"stop": self.stop_at_escape, "count": self.count_escaped}[case.numerics.leak]
+        self.escaped = {"stop": self.stop_at_escape, "count": self.count_escaped,
+                        "reflect": self.reflect_leaks}[case.numerics.leak]
         self.n_fluid0 = self.fluid_count()
-        self.lost = 0
+        self.lost = self.reflected = 0
 
     def step(self):
         """One step of the projection method; returns dt."""
@@ -146,11 +147,15 @@ class Simulation:
                     | (y > top) | (y < geo.y_min - 2 * self.h))
         # through the bed (below the wall row's centre line, the bed line - dx/2), or
         # through the upstream or downstream end
-        through = y < geo.bed_height(x) - 0.5 * self.dx
+        through = self.below_bed(P)
         through |= self.inflow.behind(P) | self.outflow.behind(P)
         leak = fl & ~out & through
         if (out | leak).any():
             self.escaped(out, leak)
+
+    def below_bed(self, P):
+        """Below the bed's wall row centre line (the bed line - dx/2)."""
+        return P.pos[:, 1] < self.geometry.bed_height(P.pos[:, 0]) - 0.5 * self.dx
 
     def stop_at_escape(self, out, leak):
         """numerics.leak = 'stop': a fatal health condition."""
@@ -162,6 +167,31 @@ class Simulation:
         """numerics.leak = 'count': removed and counted as lost."""
         self.parts.remove(out | leak)
         self.lost += int((out | leak).sum())
+
+    def reflect_leaks(self, out, leak):
+        """numerics.leak = 'reflect': fluid that crossed the bed's or an end wall's wall
+        row is put back, mirrored across that row's centre line, and its velocity
+        towards the wall is stopped (an inelastic contact, as particle methods' collision
+        models make it); counted as particles_reflected. Fluid thrown out of the domain
+        (over a wall: a tank has no lid) is removed and counted as lost; through an inflow
+        or an outflow the run stops."""
+        P = self.parts
+        bed = leak & self.below_bed(P)
+        line = self.geometry.bed_height(P.pos[bed, 0]) - 0.5 * self.dx
+        P.pos[bed, 1] = 2.0 * line - P.pos[bed, 1]
+        P.vel[bed, 1] = np.maximum(P.vel[bed, 1], 0.0)
+        rest = leak & ~bed
+        for end in (self.inflow, self.outflow):
+            hit = rest & end.behind(P)
+            if hit.any() and hasattr(end, "reflect"):
+                end.reflect(P, hit)
+                rest &= ~hit
+        self.reflected += int(leak.sum() - rest.sum())
+        if rest.any():
+            self.stop_at_escape(out, rest)
+        if out.any():
+            self.parts.remove(out)
+            self.lost += int(out.sum())
 
     def check_health(self):
         """Every step: NaN/inf in the state, and the particle accounting (created by the
@@ -208,6 +238,7 @@ class Simulation:
         now = self.fluid_count()
         return dict(particles_initial=self.n_fluid0, particles_created=created,
                     particles_deleted=deleted, particles_lost=self.lost, particles_now=now,
+                    particles_reflected=self.reflected,
                     particle_balance=self.n_fluid0 + created - deleted - self.lost - now,
                     mass_in_kg_per_m=created * self.m, mass_out_kg_per_m=deleted * self.m,
                     mass_change_kg_per_m=(now - self.n_fluid0) * self.m)
@@ -220,8 +251,9 @@ class Simulation:
 
     def state(self):
         return dict(t=self.t, step_no=self.step_no, dt=self.dt, acc_max=self.acc_max,
-                    n_fluid0=self.n_fluid0, lost=self.lost)
+                    n_fluid0=self.n_fluid0, lost=self.lost, reflected=self.reflected)
 
     def set_state(self, s):
         self.t, self.step_no, self.dt = float(s["t"]), int(s["step_no"]), s["dt"]
         self.acc_max, self.n_fluid0, self.lost = s["acc_max"], int(s["n_fluid0"]), int(s["lost"])
+        self.reflected = int(s.get("reflected", 0))

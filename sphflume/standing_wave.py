@@ -20,6 +20,8 @@ from .particles import FLUID
 class StandingWave:
     """The first mode of a tank of length L and still depth H, amplitude a."""
 
+    key, file = "waves", "wave.csv"  # the runner's per-step record and its table
+
     def __init__(self, case):
         self.a = float(case.flow.wave_amplitude)
         self.length, self.depth = float(case.flume.length), float(case.flow.depth)

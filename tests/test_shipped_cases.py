@@ -111,6 +111,16 @@ def rough_inflow(sim):
     assert first_row_over_feed(sim) < 0.72
 
 
+def dam_break(sim):
+    """The released column's surge: after 0.3 s the fastest particle at 1.35 sqrt(g H) and
+    the water's mean x at 0.224 m, from 0.073 (with flow.column_width unset the tank is
+    full of still water: at rest, its mean x the tank's middle, 0.292 m, from the start)."""
+    P, c = sim.parts, sim.case
+    f = P.kind == FLUID
+    assert np.hypot(*P.vel[f].T).max() > 0.8 * np.sqrt(c.fluid.gravity * c.flow.depth)
+    assert 1.2 * c.flow.column_width < P.pos[f, 0].mean() < 0.4 * c.flume.length
+
+
 CHECKS = {
     "laminar-d010": [no_slip_bed], "laminar-d020": [no_slip_bed],
     "laminar-d010-developed": [developed_inflow], "tutorial": [developed_inflow],
@@ -120,7 +130,7 @@ CHECKS = {
     "mirror-d010": [sps, wall_function], "mirror-d020": [sps, wall_function],
     "mirror-d040": [sps, wall_function], "loglaw-d010": [mixing_length, wall_function],
     "trench": [mixing_length, rough_inflow], "trench-1in3": [rough_inflow],
-    "trench-1in10": [rough_inflow], "trench-paper": [sps],
+    "trench-1in10": [rough_inflow], "trench-paper": [sps], "dam-break": [dam_break],
 }
 
 

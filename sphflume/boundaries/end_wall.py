@@ -3,6 +3,8 @@ boundary closes the bed at x = 0 and x = L). An end wall feeds and drains nothin
 fluid behind it has leaked through."""
 
 
+import numpy as np
+
 from .inflow import Inflow
 from .outflow import Outflow
 
@@ -24,3 +26,10 @@ class EndWall(Inflow, Outflow):
 
     def behind(self, parts):
         return self.side * (parts.pos[:, 0] - self.x_face) > 0
+
+    def reflect(self, parts, mask):
+        """numerics.leak = 'reflect': the particles `mask` mirrored back across the wall
+        row's centre line, their velocity into the wall stopped."""
+        parts.pos[mask, 0] = 2.0 * self.x_face - parts.pos[mask, 0]
+        u = parts.vel[mask, 0]
+        parts.vel[mask, 0] = np.minimum(u, 0.0) if self.side > 0 else np.maximum(u, 0.0)

@@ -90,6 +90,14 @@ class FlowSection:
                               "its flat-surface instant (the linear velocity field; wave.csv "
                               "records its amplitude against linear theory); 0: still water",
                               "m", lo=0.0)
+    column_width: float | None = F(None, "tank only: a dam break, the water a column this "
+                                   "wide at the upstream wall (x = 0) and the rest of the "
+                                   "tank dry, released at t = 0 (front.csv records its surge "
+                                   "front); none: the whole tank filled", "m", lo=0.0,
+                                   lo_open=True)
+    column_height: float | None = F(None, "a dam break's column height; default flow.depth "
+                                    "(given, it replaces flow.depth)", "m", lo=0.0,
+                                    lo_open=True)
 
 
 @dataclass(frozen=True)
@@ -102,10 +110,13 @@ class NumericsSection:
                    hi=1.0, lo_open=True)
     dt_max: float = F(3e-3, "largest adaptive step (the largest that kept laminar-d010 within "
                       "2% of eq. 20: docs/performance.md)", "s", lo=0.0, lo_open=True)
-    leak: Literal["stop", "count"] = F(
+    leak: Literal["stop", "count", "reflect"] = F(
         "stop", "fluid that crosses the bed or a wall, or leaves the domain: 'stop' "
-                  "(a fatal health condition, exit 3) or 'count' (removed, counted as "
-                  "particles_lost)")
+                  "(a fatal health condition, exit 3), 'count' (removed, counted as "
+                  "particles_lost) or 'reflect' (a crossing of the bed or a tank's wall "
+                  "mirrored back, its velocity into the wall stopped, counted as "
+                  "particles_reflected; fluid thrown out of the domain removed and counted "
+                  "as particles_lost: the contact violent flows need, a dam break's impact)")
     dt_min: float = F(1e-7, "an adaptive step below this is a failure", "s", lo=0.0, lo_open=True)
     position_update: Literal["symplectic", "trapezoidal"] = F(
         "symplectic", "particle positions: 'trapezoidal' (eq. 10, r += (u_t + "

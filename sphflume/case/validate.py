@@ -364,6 +364,28 @@ def _combinations(c):
     if isinstance(num.dt, float) and num.dt < num.dt_min:
         raise CaseError("numerics.dt", num.dt, f"must be >= numerics.dt_min = {num.dt_min:g} s")
     _standing_wave(c)
+    _dam_break(c)
+
+
+def _dam_break(c):
+    """flow.column_width: a column at a tank's upstream wall, narrower than the tank and
+    at least 4 particles wide; not with a standing wave."""
+    a, flow = c.flow.column_width, c.flow
+    if a is None:
+        if flow.column_height is not None:
+            raise CaseError("flow.column_height", flow.column_height,
+                            "needs flow.column_width (a dam break's column)")
+        return
+    if c.flume.type != "tank":
+        raise CaseError("flow.column_width", a, "needs flume.type = 'tank' (a column "
+                        "released between closed ends)")
+    if not 4 * c.numerics.dx <= a < c.flume.length:
+        raise CaseError("flow.column_width", a, f"must be at least 4 dx "
+                        f"({4 * c.numerics.dx:g} m) and below flume.length = "
+                        f"{c.flume.length:g} m (the tank beyond it is dry)")
+    if flow.wave_amplitude > 0:
+        raise CaseError("flow.column_width", a, "a dam break starts from a still column: "
+                        "set flow.wave_amplitude = 0")
 
 
 def _standing_wave(c):
@@ -384,6 +406,8 @@ def _standing_wave(c):
 
 def resolve(c):
     """Fill derived defaults and check cross-field rules."""
+    if c.flow.column_height is not None:  # a dam break's column is its water depth
+        c = dataclasses.replace(c, flow=dataclasses.replace(c.flow, depth=c.flow.column_height))
     _combinations(c)
     _periodic_box(c)
     u, length = _feed_and_length(c)

@@ -120,7 +120,7 @@ UNITS = {"y": "m", "u": "m_per_s", "u_ref": "m_per_s", "u_noise": "m_per_s", "u_
          "reynolds": "m2_per_s2", "sps": "m2_per_s2", "viscous": "m2_per_s2",
          "total": "m2_per_s2", "uniform": "m2_per_s2", "elevation": "m", "v": "m_per_s",
          "p_std": "Pa", "x": "m", "eta": "m", "q": "m2_per_s", "bed": "m", "depth": "m",
-         "amplitude": "m", "linear": "m"}
+         "amplitude": "m", "linear": "m", "front_x": "m"}
 
 
 def header(name):

@@ -1,11 +1,13 @@
 """Time series written at every output interval: the probes' u, v, p (output.probes)
 and the water level eta(x, t) and discharge per unit width q(x, t) along the flume, as
 long tables (one row per time and point) that pandas pivots; in a tank started with a
-standing wave, the wave's amplitude against linear theory."""
+standing wave, the wave's amplitude against linear theory, and in a dam break the surge
+front (both at every step: `transient`)."""
 
 import numpy as np
 
 from ..particles import FLUID, OUTFLOW
+from ..dam_break import DamBreak
 from ..standing_wave import StandingWave
 from ..water_level import WaterLevel
 
@@ -20,11 +22,11 @@ class Series:
         self.case, self.sampler = case, sampler
         self.probes = np.asarray(case.output.probes, float).reshape(-1, 2)
         self.level = WaterLevel(0.0, case.flume.length, COLUMN_WIDTH * dx, dx)
-        self.wave = StandingWave(case) if case.flow.wave_amplitude > 0 else None
+        self.transient = transient(case, geometry)
 
-    def wave_rows(self, t, parts):
-        """wave.csv's row of this instant (none without a standing wave)."""
-        return self.wave.rows(t, parts) if self.wave else []
+    def transient_rows(self, t, parts):
+        """This instant's row of a transient's table (none without one)."""
+        return self.transient.rows(t, parts) if self.transient else []
 
     def probe_rows(self, t, parts):
         if not len(self.probes):
@@ -46,3 +48,13 @@ class Series:
         vol = self.case.m / self.case.fluid.rho0
         q = np.bincount(k[inside], weights=P.vel[flow, 0][inside] * vol, minlength=lv.n) / lv.width
         return [dict(t=t, x=float(x), eta=float(e), q=float(qq)) for x, e, qq in zip(lv.x, eta, q)]
+
+
+def transient(case, geometry):
+    """What a tank's transient records at every step: a standing wave's amplitude, a
+    dam break's front, or nothing."""
+    if case.flow.wave_amplitude > 0:
+        return StandingWave(case)
+    if case.flow.column_width is not None:
+        return DamBreak(case, geometry)
+    return None

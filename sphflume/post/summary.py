@@ -5,6 +5,7 @@ import pandas as pd
 
 from .. import figures
 from ..constants import KAPPA, LOG_B
+from ..dam_break import REFERENCES, DamBreak
 from ..hydraulics import hydrostatic, power_law_profile
 from ..io import output
 from ..particles import FLUID
@@ -38,13 +39,15 @@ def summarise(case, sim, sampler, out, wall, particle_steps):
     uniform = sim.flume.uniform_at(sim.geometry, case.output.section)
     if mean is not None and sampler.averages is not None:
         s.update(_averages(case, sim, sampler.averages, out, uniform))
-    if mean is not None:
+    if mean is not None and case.flow.column_width is None:
         if not sim.flume.flowing:
             s.update(_tank_section(case, sim, sampler, out, *mean))
         elif uniform:
             s.update(_channel_section(case, sim, sampler, out, *mean))
     if case.flow.wave_amplitude > 0 and (out / "wave.csv").exists():
         s["standing_wave"] = _standing_wave(case, out)
+    if case.flow.column_width is not None and (out / "front.csv").exists():
+        s["dam_break"] = _dam_break(case, sim, out)
     if "profile_l2_error" in s and s.get("sections"):
         # the main section has one error: its profile's (profile.csv), not a second one
         # from the sections' own sampling of the same x
@@ -64,6 +67,16 @@ def _standing_wave(case, out):
     figures.save(figures.wave_figure(table, f"{case.case.name}: the first mode's amplitude"),
                  out / "wave.png")
     return s
+
+
+def _dam_break(case, sim, out):
+    """The dam break's front against the experiments; front.png."""
+    dam = DamBreak(case, sim.geometry)
+    table = pd.read_csv(out / "front.csv")
+    figures.save(figures.front_figure(table, REFERENCES, f"{case.case.name}: the surge "
+                                      f"front, a = {dam.a:g} m, H = {dam.height:g} m"),
+                 out / "front.png")
+    return dam.summary(table)
 
 
 def _channel_section(case, sim, sampler, out, uv, pm):

@@ -16,6 +16,7 @@ With equal masses the matrix is symmetric positive definite.
 
 import numpy as np
 import scipy.sparse as sp
+from scipy.sparse.csgraph import connected_components
 from numba import njit, prange
 
 from ..operators import ETA2
@@ -125,3 +126,15 @@ def assemble(nb, m, rho, h, role, pvalue, src, partner=None, off=None):
     if mirrored:  # a source met directly and through its ghost: one entry
         A.sum_duplicates()
     return A, rhs
+
+
+def untied(A, role):
+    """The UNKNOWN rows of groups coupled to no known value (no Dirichlet neighbour):
+    a drop the walls surround, whose support they fill so that it is not seen as free
+    surface. Such a group's rows sum to zero, so A is singular there (pure Neumann)."""
+    unk = np.flatnonzero(role == UNKNOWN)
+    d = A.diagonal()[unk]
+    tie = np.asarray(A[unk].sum(axis=1)).ravel() > 1e-10 * d
+    n, label = connected_components(A[unk][:, unk], directed=False)
+    tied = np.bincount(label, weights=tie.astype(float), minlength=n) > 0
+    return unk[~tied[label]]

@@ -5,7 +5,8 @@ import numpy as np
 
 from .. import operators as op
 from ..particles import INLET, OUTFLOW
-from .assembly import DIRICHLET, EXCLUDED, UNKNOWN, assemble
+from .assembly import DIRICHLET, EXCLUDED, UNKNOWN, assemble, untied
+from .solver import PPEError
 from .source import SOURCES
 
 
@@ -41,12 +42,24 @@ class Projection:
         self.inflow.prescribe_pressure(parts, ph)
         role, pval, off = self.roles(parts, f)
         src = self.source(parts, f, ustar, dt)
-        A, b = assemble(f.nb, self.m, self.gradient.ppe_density(f.rho), self.h, role,
-                        pval - ph, src, parts.partner, off)
+        rho = self.gradient.ppe_density(f.rho)
+        A, b = assemble(f.nb, self.m, rho, self.h, role, pval - ph, src, parts.partner, off)
         # warm start: the last P' where it is unknown, the known values (b) elsewhere; a
         # dummy's last P carries its hydrostatic increment, and left in, it made the
         # start worse than zero
-        p = self.solver.solve(A, b, x0=np.where(role == UNKNOWN, parts.p - ph, b), step=step)
+        try:
+            p = self.solver.solve(A, b, x0=np.where(role == UNKNOWN, parts.p - ph, b),
+                                  step=step)
+        except (PPEError, np.linalg.LinAlgError, ZeroDivisionError):
+            lone = untied(A, role)
+            if not lone.size:
+                raise
+            # a drop in a corner, all of its support walls: no free surface is found, and
+            # its pressure has no reference; it is air-bounded, so P = 0 there
+            role[lone], pval[lone] = DIRICHLET, 0.0
+            A, b = assemble(f.nb, self.m, rho, self.h, role, pval - ph, src, parts.partner, off)
+            self.solver.invalidate()
+            p = self.solver.solve(A, b, step=step)
         # dummies: P' of their wall partner (P_h carries the hydrostatic increment)
         p = op.boundary_pressure(p, f.kind, parts.partner, parts.pos, self.rho0, self.gx,
                                  split.gy_solved())

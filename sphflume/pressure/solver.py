@@ -218,9 +218,19 @@ class AMGConjugateGradient(DirectLU):
             x0 = None
         x = np.zeros_like(b) if x0 is None else np.array(x0, float)
         its, _ = H.solve(b, x, self.tol, self.maxiter)
+        res = H.residual_norm(b, x) / bnorm  # the true residual, not CG's own
+        if not fresh and not res <= 2.0 * self.tol:
+            # a kept hierarchy that no longer fits the system (a violent flow's step):
+            # set up on this system and solve again from the start
+            self._build(A)
+            self._age = 1
+            x = np.zeros_like(b)
+            more, _ = self._hierarchy.solve(b, x, self.tol, self.maxiter)
+            its, fresh = its + more, True
+            res = self._hierarchy.residual_norm(b, x) / bnorm
         if fresh:
             self._iters_at_build = max(its, 1)
-        return x, its, H.residual_norm(b, x) / bnorm  # the true residual, not CG's own
+        return x, its, res
 
     def _join(self, A):
         """New unknowns into the first prolongator (and its transpose), remembered in

@@ -13,6 +13,7 @@ import pandas as pd
 from .. import figures
 from ..case import CaseError, load, shipped
 from ..case.compare import differences
+from ..dam_break import REFERENCES
 from . import paper
 
 # the order the paper calls first order: it reads its CR(dt) = 0.98 and 1.02 as O(dt)
@@ -154,7 +155,13 @@ def run_blocks(folder):
         ("its x (m)", "recirculation.backflow_fraction.x_m", None),
         ("reversed wall stress from x (m)", "recirculation.reversed_wall_stress.from_x_m", None),
         ("reversed wall stress to x (m)", "recirculation.reversed_wall_stress.to_x_m", None),
-        ("particles lost", "particles_lost", None)])
+        ("dam break: front / Martin & Moyce (1952) - 1, mean",
+         "dam_break.references.martin_moyce_1952.mean_relative_difference", None),
+        ("dam break: front / Koshizuka & Oka (1996) - 1, mean",
+         "dam_break.references.koshizuka_oka_1996.mean_relative_difference", None),
+        ("dam break: T when the front meets the far wall", "dam_break.front_at_wall_T", None),
+        ("particles lost", "particles_lost", None),
+        ("particles reflected at a wall (numerics.leak)", "particles_reflected", None)])
     for i, ln in enumerate((s.data.get("inflow_pressure") or {}).get("lines", [])[1:], 1):
         at = f"inflow pressure at x = {ln['x_m']:.3g} m"
         results += [(f"{at}: relative L2", s.num(f"inflow_pressure.lines.{i}.l2"), ""),
@@ -230,6 +237,10 @@ def _run_figures(d, case, s):
         out.append(Figure(f"{slug(d)}-flow-field", figures.flow_field_figure(
             field, f"{name}: time-averaged velocity", s.data.get("recirculation")),
             "Figs. 2, 3, 5: the time-averaged velocity, vectors and streamlines"))
+    if (d / "front.csv").is_file():
+        out.append(Figure(f"{slug(d)}-front", figures.front_figure(
+            pd.read_csv(d / "front.csv"), REFERENCES, f"{name}: the surge front"),
+            "the dam break's surge front against the experiments"))
     profile = pd.read_csv(d / "profile.csv") if (d / "profile.csv").is_file() else {}
     if "u_ref_m_per_s" in profile:  # a uniform bed upstream (else the sections show it)
         law = "eq. (21), m = 6" if case.turbulent else "eq. (20)"
