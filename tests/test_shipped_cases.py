@@ -121,6 +121,16 @@ def dam_break(sim):
     assert 1.2 * c.flow.column_width < P.pos[f, 0].mean() < 0.4 * c.flume.length
 
 
+def flood_wave(sim):
+    """The hydrograph feeds 1.125 q0 at t = 3 s, half way up its rise (1.0 with none), and
+    the normal-depth outflow takes the uniform law's discharge at its gauged depth
+    (1.0002 q0 after 0.3 s; the level outflow has no rating)."""
+    q0 = sim.case.flow.feed_velocity * sim.case.flow.depth
+    assert sim.inflow.discharge(3.0) / q0 == pytest.approx(1.125, abs=1e-3)
+    rating = sim.case.uniform_discharge(sim.outflow.eta)
+    assert sim.outflow.rating is not None and rating / q0 == pytest.approx(1.0, abs=0.02)
+
+
 CHECKS = {
     "laminar-d010": [no_slip_bed], "laminar-d020": [no_slip_bed],
     "laminar-d010-developed": [developed_inflow], "tutorial": [developed_inflow],
@@ -131,6 +141,7 @@ CHECKS = {
     "mirror-d040": [sps, wall_function], "loglaw-d010": [mixing_length, wall_function],
     "trench": [mixing_length, rough_inflow], "trench-1in3": [rough_inflow],
     "trench-1in10": [rough_inflow], "trench-paper": [sps], "dam-break": [dam_break],
+    "flood-wave": [flood_wave],
 }
 
 

@@ -54,6 +54,7 @@ class MeltingPiston(Inflow):
         self.x_melt = case.inflow.melt_offset * self.dx
         self.u_feed = case.flow.feed_velocity
         self.ramp = case.flow.ramp_time if case.flow.start == "rest" else 0.0
+        self.hydrograph = np.asarray(case.inflow.hydrograph, float).reshape(-1, 2)
         self.rho0 = case.fluid.rho0
         self.surface = geometry.surface
         self.sponge = (case.inflow.damping_length, case.inflow.damping_rate)
@@ -74,7 +75,10 @@ class MeltingPiston(Inflow):
         return pos, kind, partner.astype(np.int64)
 
     def velocity(self, t):
-        """U_feed(t): ramped from rest over flow.ramp_time when the run starts at rest."""
+        """U_feed(t): ramped from rest over flow.ramp_time when the run starts at rest,
+        or the inflow.hydrograph's, linearly interpolated."""
+        if self.hydrograph.size:
+            return float(np.interp(t, self.hydrograph[:, 0], self.hydrograph[:, 1]))
         if self.ramp > 0 and t < self.ramp:
             return self.u_feed * t / self.ramp
         return self.u_feed

@@ -144,6 +144,7 @@ class RadiatingOutflow(ExtrapolatedOutflow):
         # J is kept within 5% of the depth: a start far from the level (a plug, a dry
         # outlet) must not wind it up
         self.held_limit = 0.05 * case.flow.depth
+        self.rating = case.uniform_discharge if case.outflow.control == "normal-depth" else None
 
     def gauged(self, parts):
         """The FLUID particles over the tailwater gauge and their heights above the bed."""
@@ -190,6 +191,10 @@ class RadiatingOutflow(ExtrapolatedOutflow):
             self.eta = eta
         else:
             self.eta += min(1.0, dt / self.tau) * (eta - self.eta)
+        if self.rating is not None:
+            # outflow.control = 'normal-depth': the discharge the uniform flow carries at
+            # the gauged depth, so a flood wave leaves at its own depth
+            return self.rating(self.eta)
         rise = self.eta - self.tailwater
         self.held = float(np.clip(self.held + dt * rise / self.t_integral,
                                   -self.held_limit, self.held_limit))

@@ -256,6 +256,10 @@ class InflowSection:
     extra_rows: int = F(
         5, "rows of piston above the water (so the surface cannot climb over it)", "-",
                         lo=0, hi=50)
+    hydrograph: Points = F([], "an unsteady inflow: [[t, U_feed], ...] in s and m/s, the "
+                           "inflow's velocity in time, linearly interpolated and held "
+                           "beyond the last point, from t = 0 at flow.feed_velocity (the "
+                           "inflow depth stays flow.depth); empty: U_feed steady", "s, m/s")
 
 
 @dataclass(frozen=True)
@@ -272,6 +276,11 @@ class OutflowSection:
                       "depth of outflow.level: long waves leave the flume, and the integral "
                       "J of eta - D over 4 L / c, a tailgate's slow hand, holds the water at "
                       "outflow.level there)")
+    control: Literal["level", "normal-depth"] = F(
+        "level", "what the 'radiating' outflow holds: 'level' (outflow.level, a tailgate "
+                 "set for the steady flow) or 'normal-depth' (the discharge of the uniform "
+                 "flow at the gauged depth, the case's own law: eq. (20)'s g S0 D^3 / (3 nu) "
+                 "or the log law's depth mean; a rating curve that lets a flood wave leave)")
     level: float | None = F(None, "elevation (flume frame) of the tailwater surface the "
                             "'radiating' outflow holds just upstream of x_out, as a flume's "
                             "tailgate sets it; default: the uniform flow's, the bed at x_out "

@@ -78,6 +78,22 @@ class Case:
         bed.roughness (hydraulics.log_law_profile), u* = sqrt(g d S0)."""
         return hydraulics.log_law_profile(y, self.u_star, self.fluid.nu, self.bed.roughness)
 
+    def uniform_discharge(self, depth):
+        """q of the uniform flow at a depth D (m^2/s), the case's own law: eq. (20)'s
+        g S0 D^3 / (3 nu0), or with a turbulence model the law of the wall's depth mean
+        times D, u* = sqrt(g D S0)."""
+        g, s0, nu = self.fluid.gravity, self.flume.slope, self.fluid.nu
+        if not self.turbulent:
+            return g * s0 * depth ** 3 / (3 * nu)
+        u_star = math.sqrt(max(g * depth * s0, 0.0))
+        return depth * hydraulics.log_law_mean(depth, u_star, nu, self.bed.roughness)
+
+    def kinematic_celerity(self, depth):
+        """The kinematic wave's celerity dq/dD of the uniform flow at a depth D (m/s):
+        3 U for eq. (20)."""
+        e = 1e-4 * depth
+        return (self.uniform_discharge(depth + e) - self.uniform_discharge(depth - e)) / (2 * e)
+
     def developed_shape(self, eta):
         """u / U_mean of the developed flow at eta = y/d, for the 'developed' inflow and
         start: eq. (20) (laminar) or, with a turbulence model, the law of the wall

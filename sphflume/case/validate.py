@@ -79,6 +79,8 @@ def _allowed(f, hint):
     if base in (float, int) and choices:
         return f"must be {words} or a number {_range(f)}".rstrip()
     if base == Points:
+        if f.metadata["unit"] == "s, m/s":
+            return "must be a list of [t, U_feed] pairs in s and m/s"
         return "must be a list of [x, y] points in m"
     if base == Positions:
         return "must be a list of x positions in m"
@@ -365,6 +367,33 @@ def _combinations(c):
         raise CaseError("numerics.dt", num.dt, f"must be >= numerics.dt_min = {num.dt_min:g} s")
     _standing_wave(c)
     _dam_break(c)
+    _hydrograph(c)
+
+
+def _hydrograph(c):
+    """inflow.hydrograph: a channel's, from t = 0, times increasing, velocities >= 0; a
+    normal-depth outflow needs a slope (its law)."""
+    hg, key = c.inflow.hydrograph, "inflow.hydrograph"
+    if c.outflow.control == "normal-depth" and c.flume.slope <= 0:
+        raise CaseError("outflow.control", "normal-depth", "needs flume.slope > 0 (the "
+                        "uniform flow's law gives the discharge of a depth)")
+    if not hg:
+        return
+    if c.flume.type != "channel":
+        raise CaseError(key, hg, "needs flume.type = 'channel' (an inflow to feed)")
+    ts, us = [p[0] for p in hg], [p[1] for p in hg]
+    if len(hg) < 2 or ts[0] != 0 or any(b <= a for a, b in zip(ts, ts[1:])):
+        raise CaseError(key, hg, "must start at t = 0 and list at least two points with "
+                        "t increasing")
+    if min(us) < 0 or max(us) > 50:
+        raise CaseError(key, hg, "velocities must be between 0 and 50 m/s")
+    if c.flow.start == "rest":
+        raise CaseError(key, hg, "starts at flow.feed_velocity: use flow.start = 'plug' "
+                        "or 'developed' (a hydrograph from 0 ramps up by itself)")
+    u = c.flow.feed_velocity
+    if u is not None and abs(u - us[0]) > 1e-9 * max(1.0, u):
+        raise CaseError(key, hg, f"must start at flow.feed_velocity = {u:g} m/s (or leave "
+                        "that out: it is then the hydrograph's first velocity)")
 
 
 def _dam_break(c):
@@ -406,6 +435,9 @@ def _standing_wave(c):
 
 def resolve(c):
     """Fill derived defaults and check cross-field rules."""
+    if c.inflow.hydrograph and c.flow.feed_velocity is None:  # U_feed at t = 0
+        c = dataclasses.replace(c, flow=dataclasses.replace(
+            c.flow, feed_velocity=c.inflow.hydrograph[0][1]))
     if c.flow.column_height is not None:  # a dam break's column is its water depth
         c = dataclasses.replace(c, flow=dataclasses.replace(c.flow, depth=c.flow.column_height))
     _combinations(c)

@@ -6,6 +6,7 @@ import pandas as pd
 from .. import figures
 from ..constants import KAPPA, LOG_B
 from ..dam_break import REFERENCES, DamBreak
+from ..flood_wave import FloodWave
 from ..hydraulics import hydrostatic, power_law_profile
 from ..io import output
 from ..particles import FLUID
@@ -46,6 +47,8 @@ def summarise(case, sim, sampler, out, wall, particle_steps):
             s.update(_channel_section(case, sim, sampler, out, *mean))
     if case.flow.wave_amplitude > 0 and (out / "wave.csv").exists():
         s["standing_wave"] = _standing_wave(case, out)
+    if case.inflow.hydrograph and (out / "water_level.csv").exists():
+        s["flood_wave"] = FloodWave(case).summary(pd.read_csv(out / "water_level.csv"))
     if case.flow.column_width is not None and (out / "front.csv").exists():
         s["dam_break"] = _dam_break(case, sim, out)
     if "profile_l2_error" in s and s.get("sections"):

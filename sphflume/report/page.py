@@ -160,6 +160,11 @@ def run_blocks(folder):
         ("dam break: front / Koshizuka & Oka (1996) - 1, mean",
          "dam_break.references.koshizuka_oka_1996.mean_relative_difference", None),
         ("dam break: T when the front meets the far wall", "dam_break.front_at_wall_T", None),
+        ("flood wave: celerity of the rise's middle (m/s)", "flood_wave.celerity_m_per_s", None),
+        ("flood wave: the diffusion wave's (Hayami 1951)",
+         "flood_wave.diffusion_wave_celerity_m_per_s", None),
+        ("flood wave: the kinematic wave's, dq/dD (Lighthill & Whitham 1955)",
+         "flood_wave.kinematic_celerity_mid_m_per_s", None),
         ("particles lost", "particles_lost", None),
         ("particles reflected at a wall (numerics.leak)", "particles_reflected", None)])
     for i, ln in enumerate((s.data.get("inflow_pressure") or {}).get("lines", [])[1:], 1):
