@@ -78,13 +78,18 @@ class DamBreak:
         z = min(self.front(parts), self.length)
         return [dict(t=t, front_x=z, T=float(self.scale_time(t)), Z=z / self.a)]
 
+    def at_wall(self, Z):
+        """The first row whose front Z is within 2 dx of the far wall, or None."""
+        hit = np.flatnonzero(Z >= (self.length - 2.0 * self.dx) / self.a)
+        return int(hit[0]) if hit.size else None
+
     def compare(self, table):
         """The front against each experiment: at the experiment's times T within the run
         and before the front nears the far wall, the run's Z interpolated in time; the
         mean and largest relative difference (run / experiment - 1) and the points used."""
         T, Z = table["T"].to_numpy(), table["Z"].to_numpy()
-        hit = np.flatnonzero(Z >= (self.length - 2.0 * self.dx) / self.a)
-        T_free = T[hit[0]] if hit.size else T[-1]  # the surge runs free until then
+        hit = self.at_wall(Z)
+        T_free = T[-1] if hit is None else T[hit]  # the surge runs free until then
         out = {}
         for key, (label, data) in REFERENCES.items():
             use = data[(data[:, 0] > 0) & (data[:, 0] <= T_free)]
@@ -101,12 +106,10 @@ class DamBreak:
     def summary(self, table):
         """summary.json's `dam_break`: the column, when the front met the far wall, and
         the front against the experiments and Koshizuka & Oka's MPS."""
-        T, Z = table["T"].to_numpy(), table["Z"].to_numpy()
-        hit = np.flatnonzero(Z >= (self.length - 2.0 * self.dx) / self.a)
-        t = table["t_s"].to_numpy()
+        hit = self.at_wall(table["Z"].to_numpy())
         return dict(column_width_m=self.a, column_height_m=self.height,
                     height_over_width=self.height / self.a,
-                    front_at_wall_t_s=float(t[hit[0]]) if hit.size else None,
-                    front_at_wall_T=float(T[hit[0]]) if hit.size else None,
+                    front_at_wall_t_s=None if hit is None else float(table["t_s"].iloc[hit]),
+                    front_at_wall_T=None if hit is None else float(table["T"].iloc[hit]),
                     front_rule="edge of the fluid within 2 dx of the bed (ended by a gap over 4 dx), + dx/2",
                     references=self.compare(table))

@@ -183,15 +183,13 @@ class Simulation:
         rest = leak & ~bed
         for end in (self.inflow, self.outflow):
             hit = rest & end.behind(P)
-            if hit.any() and hasattr(end, "reflect"):
-                end.reflect(P, hit)
+            if hit.any() and end.reflect(P, hit):
                 rest &= ~hit
         self.reflected += int(leak.sum() - rest.sum())
         if rest.any():
             self.stop_at_escape(out, rest)
         if out.any():
-            self.parts.remove(out)
-            self.lost += int(out.sum())
+            self.count_escaped(out, rest)  # rest is empty here
 
     def check_health(self):
         """Every step: NaN/inf in the state, and the particle accounting (created by the

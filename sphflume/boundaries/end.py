@@ -10,6 +10,11 @@ class End:
         """Mask of the particles behind this end (a leak if fluid)."""
         return np.zeros(parts.n, bool)
 
+    def reflect(self, parts, mask):
+        """numerics.leak = 'reflect': put the particles `mask` that crossed this end back;
+        False where the end is open (an inflow, an outflow) and cannot."""
+        return False
+
     def state(self):
         return {}
 

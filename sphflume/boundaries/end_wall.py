@@ -33,3 +33,4 @@ class EndWall(Inflow, Outflow):
         parts.pos[mask, 0] = 2.0 * self.x_face - parts.pos[mask, 0]
         u = parts.vel[mask, 0]
         parts.vel[mask, 0] = np.minimum(u, 0.0) if self.side > 0 else np.maximum(u, 0.0)
+        return True
