@@ -26,3 +26,18 @@ def test_derivative_matches_finite_difference():
         fd = (w(r + e, h) - w(r - e, h)) / (2 * e)
         assert abs(dw(r, h) - fd) < 1e-6 * abs(fd) + 1e-3
         assert dw(r, h) < 0
+
+
+def test_branch_free_form_is_the_two_piece_spline():
+    """Monaghan's cubic spline as its two pieces, q < 1 and 1 <= q < 2."""
+    h = 0.006
+    s = 10.0 / (7.0 * math.pi * h * h)
+    for q in np.linspace(0.0, 2.2, 221):
+        if q < 1.0:
+            ref, dref = s * (1 - 1.5 * q * q + 0.75 * q ** 3), s / h * (-3 * q + 2.25 * q * q)
+        elif q < 2.0:
+            ref, dref = s * 0.25 * (2 - q) ** 3, -s / h * 0.75 * (2 - q) ** 2
+        else:
+            ref = dref = 0.0
+        assert abs(w(q * h, h) - ref) <= 1e-13 * s
+        assert abs(dw(q * h, h) - dref) <= 1e-13 * s / h
