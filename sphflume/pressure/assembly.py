@@ -90,16 +90,6 @@ def _fill(indptr, jj, r, fij, m, rho, h, role, pvalue, src, partner, off, aptr, 
         aidx[s] = a
         adat[s] = diag if diag > 0.0 else 1.0
         rhs[a] = b_rhs
-        # columns in order: a sorted row halves the cost of a product or a sweep
-        for i in range(s + 1, q):
-            ci, vi = aidx[i], adat[i]
-            k = i - 1
-            while k >= s and aidx[k] > ci:
-                aidx[k + 1] = aidx[k]
-                adat[k + 1] = adat[k]
-                k -= 1
-            aidx[k + 1] = ci
-            adat[k + 1] = vi
 
 
 def assemble(nb, m, rho, h, role, pvalue, src, partner=None, off=None):
@@ -121,8 +111,10 @@ def assemble(nb, m, rho, h, role, pvalue, src, partner=None, off=None):
     rhs = np.empty(n)
     _fill(nb.indptr, nb.j, nb.r, nb.fij, m, rho, h, role, pvalue, src, partner, off, aptr, aidx,
           adat, rhs)
+    # the columns come in the neighbour list's order (a few ascending runs): sorting
+    # them cost 0.7 ms a step and the solve gained nothing from it (laminar-d010,
+    # dx = 0.005, docs/performance.md); the AMG set-up sorts a copy
     A = sp.csr_matrix((adat, aidx, aptr), shape=(n, n))
-    A.has_sorted_indices = True
     if mirrored:  # a source met directly and through its ghost: one entry
         A.sum_duplicates()
     return A, rhs
