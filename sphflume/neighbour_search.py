@@ -36,15 +36,16 @@ class Neighbours:
 
 @njit(cache=True)
 def _cells(x, y, cell_x, cell_y, xmin, ymin, nx, ny):
-    """Cell of every particle, and the particles sorted by cell (a stable counting
-    sort, O(N)): order[start[c]:start[c+1]] are cell c's."""
+    """Cell of every particle, x-major (c = cx ny + cy, so that a column's cells are
+    contiguous), and the particles sorted by cell (a stable counting sort, O(N)):
+    order[start[c]:start[c+1]] are cell c's."""
     n = x.shape[0]
     cid = np.empty(n, np.int64)
     start = np.zeros(nx * ny + 1, np.uint64)
     for i in range(n):
         cx = min(max(int((x[i] - xmin) / cell_x), 0), nx - 1)
         cy = min(max(int((y[i] - ymin) / cell_y), 0), ny - 1)
-        cid[i] = cx + nx * cy
+        cid[i] = cx * ny + cy
         start[cid[i] + 1] += np.uint64(1)
     for c in range(nx * ny):
         start[c + 1] += start[c]
@@ -75,14 +76,13 @@ def _candidates(cid, start, nx, ny, period):
     n = cid.shape[0]
     bound = np.zeros(n, np.uint64)
     for a in prange(n):
-        cx = cid[a] % nx
-        cy = cid[a] // nx
+        cx = cid[a] // ny
+        cy = cid[a] % ny
         lo, hi = _stencil(cx, nx, period)
         s = np.uint64(0)
         for ox in range(lo, hi):
-            for oy in range(max(cy - 1, 0), min(cy + 2, ny)):
-                c = (ox % nx) + nx * oy
-                s += start[c + 1] - start[c]
+            c = (ox % nx) * ny
+            s += start[c + min(cy + 2, ny)] - start[c + max(cy - 1, 0)]
         bound[a] = s
     return bound
 
@@ -94,24 +94,24 @@ def _within(x, y, cid, order, start, nx, ny, r2max, period, slot, cand):
     n = x.shape[0]
     cnt = np.zeros(n, np.uint64)
     for a in prange(n):
-        cx = cid[a] % nx
-        cy = cid[a] // nx
+        cx = cid[a] // ny
+        cy = cid[a] % ny
         k = slot[a]
-        # x-major, as the particles are kept in memory (Simulation.reorder): the
-        # neighbours then come in nearly ascending index order
+        # a column's three cells are one stretch of `order`; x-major, as the particles
+        # are kept in memory (Simulation.reorder): the neighbours then come in nearly
+        # ascending index order
         lo, hi = _stencil(cx, nx, period)
         for ox in range(lo, hi):
-            for oy in range(max(cy - 1, 0), min(cy + 2, ny)):
-                c = (ox % nx) + nx * oy
-                for s in range(start[c], start[c + 1]):
-                    b = order[s]
-                    if b == a:
-                        continue
-                    dx = _nearest(x[a] - x[b], period)
-                    dy = y[a] - y[b]
-                    if dx * dx + dy * dy < r2max:
-                        cand[k] = b
-                        k += np.uint64(1)
+            c = (ox % nx) * ny
+            for s in range(start[c + max(cy - 1, 0)], start[c + min(cy + 2, ny)]):
+                b = order[s]
+                if b == a:
+                    continue
+                dx = _nearest(x[a] - x[b], period)
+                dy = y[a] - y[b]
+                if dx * dx + dy * dy < r2max:
+                    cand[k] = b
+                    k += np.uint64(1)
         cnt[a] = k - slot[a]
     return cnt
 
