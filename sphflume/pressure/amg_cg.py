@@ -18,7 +18,7 @@ from numba import njit, prange
 ROWS_PER_BLOCK = 2048  # a block of the hybrid smoother: at least this many rows
 MAX_BLOCKS = 16
 CHUNKS = 64  # partial sums of a dot product, row chunks of a product
-PARALLEL_ROWS = 8192  # smaller levels run in one thread
+PARALLEL_NNZ = 32768  # a product with fewer non-zeros runs in one thread
 
 
 @njit(cache=True, inline="always")
@@ -53,10 +53,12 @@ def _rows_parallel(ip, ix, dat, x, b, y, subtract):
 
 @njit(cache=True)
 def _product(ip, ix, dat, x, b, y, subtract):
-    """A x or b - A x into y: on all threads for a large level, in this thread for a small
-    one (a parallel region costs more than a coarse level's work); the same bits."""
+    """A x or b - A x into y: on all threads for a large matrix, in this thread for a small
+    one (a parallel region costs more than a coarse level's work); the same bits. The
+    size is its non-zeros: the restriction to the first coarse level has few rows, but
+    they are long (40 non-zeros each at dx = 0.005)."""
     n = ip.shape[0] - 1
-    if n >= PARALLEL_ROWS:
+    if ip[n] >= PARALLEL_NNZ:
         _rows_parallel(ip, ix, dat, x, b, y, subtract)
     else:
         _rows(ip, ix, dat, x, b, y, subtract, 0, n)
@@ -171,11 +173,8 @@ def hybrid_sweep(ip, ix, dat, x, xo, b, nblocks, forward):
 
 @njit(cache=True)
 def _dense_solve(inv, b, x):
-    for i in range(b.shape[0]):
-        s = 0.0
-        for j in range(b.shape[0]):
-            s += inv[i, j] * b[j]
-        x[i] = s
+    """x = inv b, by BLAS (dgemv; OpenBLAS on one thread): 4x the loop's speed."""
+    x[:] = np.dot(inv, b)
 
 
 @njit(cache=True)
@@ -206,7 +205,9 @@ def vcycle(A_ip, A_ix, A_dat, P_ip, P_ix, P_dat, R_ip, R_ix, R_dat, blocks, coar
 def pcg(A_ip, A_ix, A_dat, P_ip, P_ix, P_dat, R_ip, R_ix, R_dat, blocks, coarse_inv,
         xs, bs, rs, xos, b, x, tol, maxiter):
     """Preconditioned conjugate gradients from x to |b - A x| <= tol |b|; x is updated.
-    Returns (iterations, |b - A x| / |b|)."""
+    A start x whose residual is not below |b| is replaced by zero (the dynamic pressure
+    P' of a split solve can change so much in a step that the last one is a worse start).
+    Returns (iterations, |b - A x| / |b|), the true residual, not CG's recurrence."""
     ip, ix, dat = A_ip[0], A_ix[0], A_dat[0]
     n = b.shape[0]
     r = np.empty(n)
@@ -215,6 +216,10 @@ def pcg(A_ip, A_ix, A_dat, P_ip, P_ix, P_dat, R_ip, R_ix, R_dat, blocks, coarse_
     residual(ip, ix, dat, x, b, r)
     bnorm = np.sqrt(dot(b, b))
     rnorm = np.sqrt(dot(r, r))
+    if rnorm >= bnorm:
+        x[:] = 0.0
+        r[:] = b
+        rnorm = bnorm
     its = 0
     if rnorm <= tol * bnorm:
         return its, rnorm / bnorm
@@ -234,7 +239,8 @@ def pcg(A_ip, A_ix, A_dat, P_ip, P_ix, P_dat, R_ip, R_ix, R_dat, blocks, coarse_
         rz_new = dot(r, z)
         _direction(p, z, rz_new / rz)
         rz = rz_new
-    return its, rnorm / bnorm
+    residual(ip, ix, dat, x, b, q)
+    return its, np.sqrt(dot(q, q)) / bnorm
 
 
 def n_blocks(n):
@@ -308,7 +314,8 @@ class Hierarchy:
         return z
 
     def solve(self, b, x, tol, maxiter):
-        """CG on the finest level's matrix from x (updated in place); (iterations, residual)."""
+        """CG on the finest level's matrix from x (updated in place; zero if x is a worse
+        start than zero); (iterations, true relative residual)."""
         return pcg(self.A_ip, self.A_ix, self.A_dat, self.P_ip, self.P_ix, self.P_dat,
                    self.R_ip, self.R_ix, self.R_dat, self.blocks, self.coarse_inv,
                    self.xs, self.bs, self.rs, self.xos, b, x, tol, maxiter)

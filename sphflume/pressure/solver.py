@@ -211,23 +211,16 @@ class AMGConjugateGradient(DirectLU):
             self._hierarchy.set_finest(A)
             self._join(A)
         self._age += 1
-        H = self._hierarchy
-        # warm start only when it helps: the dynamic pressure P' of a split solve
-        # changes a lot from step to step (measured |b - A x0| = 2 |b|)
-        if x0 is not None and H.residual_norm(b, x0) >= bnorm:
-            x0 = None
         x = np.zeros_like(b) if x0 is None else np.array(x0, float)
-        its, _ = H.solve(b, x, self.tol, self.maxiter)
-        res = H.residual_norm(b, x) / bnorm  # the true residual, not CG's own
+        its, res = self._hierarchy.solve(b, x, self.tol, self.maxiter)
         if not fresh and not res <= 2.0 * self.tol:
             # a kept hierarchy that no longer fits the system (a violent flow's step):
             # set up on this system and solve again from the start
             self._build(A)
             self._age = 1
             x = np.zeros_like(b)
-            more, _ = self._hierarchy.solve(b, x, self.tol, self.maxiter)
+            more, res = self._hierarchy.solve(b, x, self.tol, self.maxiter)
             its, fresh = its + more, True
-            res = self._hierarchy.residual_norm(b, x) / bnorm
         if fresh:
             self._iters_at_build = max(its, 1)
         return x, its, res
