@@ -45,6 +45,26 @@ def test_blocks_keep_the_iterations_and_the_solution():
     assert its[16] <= its[1] + 2
 
 
+def test_a_start_worse_than_zero_is_replaced_and_the_residual_is_the_true_one():
+    """pcg starts from zero when |b - A x0| >= |b| (the same iterations as from zero),
+    keeps a good start (fewer iterations), and returns |b - A x| / |b| of its answer."""
+    A, b = _poisson(60, 40)
+    s = AMGConjugateGradient(tol=1e-8)
+    s._build(A)
+    H = s._hierarchy
+    x_ref = np.zeros_like(b)
+    its_zero, _ = H.solve(b, x_ref, 1e-8, 200)
+    bad = 10.0 * np.random.default_rng(5).normal(size=b.size)
+    assert np.linalg.norm(b - A @ bad) > np.linalg.norm(b)
+    x = bad.copy()
+    its_bad, res = H.solve(b, x, 1e-8, 200)
+    assert its_bad == its_zero and np.array_equal(x, x_ref)
+    assert res == pytest.approx(np.linalg.norm(b - A @ x) / np.linalg.norm(b), rel=1e-6)
+    near = x_ref + 1e-6 * np.random.default_rng(6).normal(size=b.size)
+    its_near, _ = H.solve(b, near, 1e-8, 200)
+    assert its_near < its_zero
+
+
 def test_same_bits_on_one_and_two_threads():
     A, b = _poisson(150, 100)
     out = []
