@@ -173,8 +173,24 @@ def hybrid_sweep(ip, ix, dat, x, xo, b, nblocks, forward):
 
 @njit(cache=True)
 def _dense_solve(inv, b, x):
-    """x = inv b, by BLAS (dgemv; OpenBLAS on one thread): 4x the loop's speed."""
-    x[:] = np.dot(inv, b)
+    """x = inv b, the sum over a row in four running parts (a single running sum is one
+    long chain of dependent additions: 4x slower at 237 rows). Not BLAS: its threads
+    would compete with numba's for the same cores."""
+    n = b.shape[0]
+    m = n - n % 4
+    for i in range(n):
+        s0 = 0.0
+        s1 = 0.0
+        s2 = 0.0
+        s3 = 0.0
+        for j in range(0, m, 4):
+            s0 += inv[i, j] * b[j]
+            s1 += inv[i, j + 1] * b[j + 1]
+            s2 += inv[i, j + 2] * b[j + 2]
+            s3 += inv[i, j + 3] * b[j + 3]
+        for j in range(m, n):
+            s0 += inv[i, j] * b[j]
+        x[i] = (s0 + s1) + (s2 + s3)
 
 
 @njit(cache=True)
