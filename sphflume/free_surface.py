@@ -96,7 +96,7 @@ def filter_surface_velocity(nb, parts, vel, sel, vol, beta, h, grad=None):
     new = _filtered(nb.indptr, nb.j, nb.wij, fw, vel, parts.pos,
                     grad if both else np.zeros((1, 4)), np.ascontiguousarray(sel, np.bool_),
                     beta, w(0.0, h), both)
-    vel[sel] = new[sel]
+    vel[:] = new  # vel itself outside `sel` (a copy: cheaper than a masked assignment)
 
 
 @njit(cache=True, parallel=True)

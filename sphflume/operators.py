@@ -339,13 +339,17 @@ def xsph_and_shift(indptr, jj, rx, ry, wij, fij, m, rho, vol, L, vel, kind, surf
     G = np.empty((n, 4))
     none = np.zeros(1, np.int8)
     for a in prange(n):
-        G[a, 0], G[a, 1], G[a, 2], G[a, 3] = _corrected(
-            L, a, _velocity_gradient_sums(indptr, jj, rx, ry, fij, vol, vel, a, none, False))
         if kind[a] != FLUID:
+            G[a, 0], G[a, 1], G[a, 2], G[a, 3] = _corrected(
+                L, a, _velocity_gradient_sums(indptr, jj, rx, ry, fij, vol, vel, a, none, False))
             continue
-        dv[a, 0], dv[a, 1], ds[a, 0], ds[a, 1] = _xsph_shift(
-            indptr, jj, rx, ry, wij, fij, m, rho, vol, vel, surf_normal, eps, shift_a, h, dx,
-            dt, w_dx, a)
+        # one loop over the neighbours for the gradient's sums and XSPH's and the
+        # shift's (each sum in the same order as alone)
+        s0, s1, s2, s3, xs, ys, cx, cy = _gradient_xsph_shift_sums(
+            indptr, jj, rx, ry, wij, fij, m, rho, vol, vel, w_dx, a)
+        G[a, 0], G[a, 1], G[a, 2], G[a, 3] = _corrected(L, a, (s0, s1, s2, s3))
+        dv[a, 0], dv[a, 1] = eps * xs, eps * ys
+        ds[a, 0], ds[a, 1] = _shift(cx, cy, vel, surf_normal, shift_a, h, dx, dt, a)
     return dv, ds, G
 
 
@@ -400,15 +404,26 @@ def relative_shift_correction(indptr, jj, rx, ry, fij, vol, vel, ds, kind):
 
 
 @njit(cache=True, inline="always")
-def _xsph_shift(indptr, jj, rx, ry, wij, fij, m, rho, vol, vel, surf_normal, eps, shift_a, h,
-                dx, dt, w_dx, a):
-    """xsph_and_shift's XSPH correction and shift of particle a."""
+def _gradient_xsph_shift_sums(indptr, jj, rx, ry, wij, fij, m, rho, vol, vel, w_dx, a):
+    """xsph_and_shift's sums at particle a: the velocity gradient's (as
+    _velocity_gradient_sums), XSPH's sum_b m/rho_ab (u_b - u_a) W_ab and the shift's
+    -grad C with its tensile term."""
+    s0 = 0.0
+    s1 = 0.0
+    s2 = 0.0
+    s3 = 0.0
     xs = 0.0
     ys = 0.0
     cx = 0.0
     cy = 0.0
     for k in range(indptr[a], indptr[a + 1]):
         b = jj[k]
+        cu = vol[b] * (vel[b, 0] - vel[a, 0]) * fij[k]
+        cv = vol[b] * (vel[b, 1] - vel[a, 1]) * fij[k]
+        s0 += cu * rx[k]
+        s1 += cu * ry[k]
+        s2 += cv * rx[k]
+        s3 += cv * ry[k]
         c = m / (0.5 * (rho[a] + rho[b])) * wij[k]
         xs += c * (vel[b, 0] - vel[a, 0])
         ys += c * (vel[b, 1] - vel[a, 1])
@@ -416,6 +431,13 @@ def _xsph_shift(indptr, jj, rx, ry, wij, fij, m, rho, vol, vel, surf_normal, eps
         t = vol[b] * fij[k] * (1.0 + 0.2 * q * q * q * q)
         cx += t * rx[k]
         cy += t * ry[k]
+    return s0, s1, s2, s3, xs, ys, cx, cy
+
+
+@njit(cache=True, inline="always")
+def _shift(cx, cy, vel, surf_normal, shift_a, h, dx, dt, a):
+    """The shift of particle a from its sums (cx, cy): -D (cx, cy), D = A h |u| dt,
+    along the surface near it, capped at 0.2 dx."""
     sx = 0.0
     sy = 0.0
     if shift_a > 0.0:
@@ -433,7 +455,7 @@ def _xsph_shift(indptr, jj, rx, ry, wij, fij, m, rho, vol, vel, surf_normal, eps
         if s > cap:
             sx *= cap / s
             sy *= cap / s
-    return eps * xs, eps * ys, sx, sy
+    return sx, sy
 
 
 @njit(cache=True, parallel=True)
