@@ -167,10 +167,11 @@ def cg_iteration_bytes(H):
     """Bytes one CG iteration streams through its arrays: on every level of the V-cycle
     the level matrix four times (a symmetric smoothing before and after) and once for
     the residual, P and R once; on the finest one more product, and the CG vectors
-    (x, r, p, q, z: about 12 passes of n doubles in the updates and dot products)."""
+    (x, r, p, q, z: about 12 passes of n doubles in the updates and dot products). The
+    V-cycle reads its own copies of the values (float32 in a large hierarchy)."""
     total = 0
     for lv in range(len(H.A_ip)):
-        a = H.A_ip[lv].nbytes + H.A_ix[lv].nbytes + H.A_dat[lv].nbytes
+        a = H.A_ip[lv].nbytes + H.A_ix[lv].nbytes + H.V_dat[lv].nbytes
         n = H.A_ip[lv].size - 1
         total += 5 * a + 8 * 8 * n  # x, xo, b read and written by each sweep, roughly
         if lv < len(H.P_ip) and H.P_ip[lv].size > 1:
@@ -232,7 +233,10 @@ def working_set(sim):
              "pairs": _nbytes(find_neighbours(sim.parts.pos, sim.h)),
              "ppe_matrix": _nbytes((H.A_ip[0], H.A_ix[0], H.A_dat[0])) if H else 0,
              "hierarchy": (_nbytes((H.A_ip[1:], H.A_ix[1:], H.A_dat[1:], H.P_ip, H.P_ix,
-                                    H.P_dat, H.R_ip, H.R_ix, H.R_dat)) if H else 0)}
+                                    H.P_dat, H.R_ip, H.R_ix, H.R_dat))
+                           # the V-cycle's float32 copies, when it has them
+                           + (_nbytes(H.V_dat) if H.V_dat[0] is not H.A_dat[0] else 0)
+                           if H else 0)}
     return {k: v / n for k, v in parts.items()}
 
 

@@ -5,6 +5,7 @@ import numba
 import numpy as np
 import pyamg
 import pytest
+import scipy.sparse as sp
 from pyamg.amg_core.relaxation import gauss_seidel
 
 from sphflume.pressure import amg_cg
@@ -63,6 +64,28 @@ def test_a_start_worse_than_zero_is_replaced_and_the_residual_is_the_true_one():
     near = x_ref + 1e-6 * np.random.default_rng(6).normal(size=b.size)
     its_near, _ = H.solve(b, near, 1e-8, 200)
     assert its_near < its_zero
+
+
+def test_a_hierarchy_larger_than_a_cache_cycles_in_float32(monkeypatch):
+    """Above COMPACT_NNZ the V-cycle reads float32 copies of every level's values, P and R
+    (the finest one's kept current by set_finest) and CG still reaches its tolerance on
+    the float64 matrix, in about as many iterations."""
+    A, b = _poisson(80, 60)
+    its = {}
+    for compact in (False, True):
+        monkeypatch.setattr(amg_cg, "COMPACT_NNZ", 0 if compact else 10 ** 9)
+        s = AMGConjugateGradient(tol=1e-8)
+        s._build(A)
+        H = s._hierarchy
+        H.set_finest(sp.csr_matrix(A * 1.5))
+        want = np.float32 if compact else np.float64
+        assert {d.dtype for d in H.V_dat + H.P_dat + H.R_dat} == {np.dtype(want)}
+        assert H.A_dat[0].dtype == np.float64
+        assert np.allclose(H.V_dat[0], 1.5 * A.data, rtol=1e-7)
+        x = np.zeros_like(b)
+        its[compact], res = H.solve(b, x, 1e-8, 200)
+        assert res <= 1e-8 and np.linalg.norm(b - 1.5 * (A @ x)) <= 1.01e-8 * np.linalg.norm(b)
+    assert its[True] <= its[False] + 1
 
 
 def test_same_bits_on_one_and_two_threads():

@@ -8,7 +8,10 @@ so a block is a stretch of the flume and few of its couplings leave it; it bring
 the tolerance in about as many iterations as a serial sweep. The blocks (cut at equal
 non-zeros) and the partial sums of every dot product depend on the matrix only, never
 on the thread count, so that a run gives the same bits on 1 or 2 threads.
-Indices are unsigned (no wrap-around test in numba's indexing).
+Indices are unsigned (no wrap-around test in numba's indexing). A hierarchy whose finest
+matrix is larger than a last-level cache holds runs its V-cycle on float32 copies of the
+level matrices, prolongators and restrictions (a third fewer bytes a non-zero): the
+V-cycle is a preconditioner, and CG's own products and residuals stay in float64.
 """
 
 import numpy as np
@@ -19,6 +22,9 @@ ROWS_PER_BLOCK = 2048  # a block of the hybrid smoother: at least this many rows
 MAX_BLOCKS = 16
 CHUNKS = 64  # partial sums of a dot product, row chunks of a product
 PARALLEL_NNZ = 32768  # a product with fewer non-zeros runs in one thread
+# above this many non-zeros in the finest matrix (24 MB in float64 with its indices,
+# more than most last-level caches hold) the V-cycle reads float32 copies
+COMPACT_NNZ = 2_000_000
 
 
 @njit(cache=True, inline="always")
@@ -218,12 +224,13 @@ def vcycle(A_ip, A_ix, A_dat, P_ip, P_ix, P_dat, R_ip, R_ix, R_dat, blocks, coar
 
 
 @njit(cache=True)
-def pcg(A_ip, A_ix, A_dat, P_ip, P_ix, P_dat, R_ip, R_ix, R_dat, blocks, coarse_inv,
+def pcg(A_ip, A_ix, A_dat, V_dat, P_ip, P_ix, P_dat, R_ip, R_ix, R_dat, blocks, coarse_inv,
         xs, bs, rs, xos, b, x, tol, maxiter):
     """Preconditioned conjugate gradients from x to |b - A x| <= tol |b|; x is updated.
     A start x whose residual is not below |b| is replaced by zero (the dynamic pressure
     P' of a split solve can change so much in a step that the last one is a worse start).
-    Returns (iterations, |b - A x| / |b|), the true residual, not CG's recurrence."""
+    Returns (iterations, |b - A x| / |b|), the true residual, not CG's recurrence.
+    The V-cycle reads the level matrices' values V_dat (A_dat, or float32 copies)."""
     ip, ix, dat = A_ip[0], A_ix[0], A_dat[0]
     n = b.shape[0]
     r = np.empty(n)
@@ -239,7 +246,7 @@ def pcg(A_ip, A_ix, A_dat, P_ip, P_ix, P_dat, R_ip, R_ix, R_dat, blocks, coarse_
     its = 0
     if rnorm <= tol * bnorm:
         return its, rnorm / bnorm
-    vcycle(A_ip, A_ix, A_dat, P_ip, P_ix, P_dat, R_ip, R_ix, R_dat, blocks, coarse_inv,
+    vcycle(A_ip, A_ix, V_dat, P_ip, P_ix, P_dat, R_ip, R_ix, R_dat, blocks, coarse_inv,
            xs, bs, rs, xos, r, z)
     p = z.copy()
     rz = dot(r, z)
@@ -250,7 +257,7 @@ def pcg(A_ip, A_ix, A_dat, P_ip, P_ix, P_dat, R_ip, R_ix, R_dat, blocks, coarse_
         its += 1
         if rnorm <= tol * bnorm:
             break
-        vcycle(A_ip, A_ix, A_dat, P_ip, P_ix, P_dat, R_ip, R_ix, R_dat, blocks, coarse_inv,
+        vcycle(A_ip, A_ix, V_dat, P_ip, P_ix, P_dat, R_ip, R_ix, R_dat, blocks, coarse_inv,
                xs, bs, rs, xos, r, z)
         rz_new = dot(r, z)
         _direction(p, z, rz_new / rz)
@@ -298,22 +305,32 @@ class Hierarchy:
         # solver as it is, where a typed list's Python-side operations compile anew in
         # every process (3.6 s at each start); an empty P, R (one level) is padded with
         # one empty matrix that no loop reads
+        self.cycle_dtype = np.float32 if levels[0].nnz > COMPACT_NNZ else np.float64
         self.A_ip, self.A_ix, self.A_dat = _csr_tuples(levels)
-        self.P_ip, self.P_ix, self.P_dat = _csr_tuples(P or [_EMPTY])
-        self.R_ip, self.R_ix, self.R_dat = _csr_tuples(R or [_EMPTY])
+        self.V_dat = self._in_cycle(self.A_dat)
+        self.P_ip, self.P_ix, P_dat = _csr_tuples(P or [_EMPTY])
+        self.R_ip, self.R_ix, R_dat = _csr_tuples(R or [_EMPTY])
+        self.P_dat, self.R_dat = self._in_cycle(P_dat), self._in_cycle(R_dat)
         self.blocks = np.array([n_blocks(A.shape[0]) for A in levels], np.int64)
         self.coarse_inv = np.linalg.inv(levels[-1].toarray())
         self.xs, self.bs, self.rs, self.xos = (tuple(np.zeros(A.shape[0]) for A in levels)
                                                for _ in range(4))
 
+    def _in_cycle(self, dats):
+        """Values as the V-cycle reads them (the same arrays in float64)."""
+        return tuple(np.ascontiguousarray(d, self.cycle_dtype) for d in dats)
+
     def set_finest(self, A):
         """The current matrix on the finest level (the coarse ones stay those of the set-up)."""
         self.A_ip, self.A_ix, self.A_dat = _first_replaced((self.A_ip, self.A_ix, self.A_dat), A)
+        self.V_dat = self._in_cycle(self.A_dat[:1]) + self.V_dat[1:]
 
     def set_first_prolongator(self, P, R):
         """The prolongator and restriction between the finest and the next level."""
-        self.P_ip, self.P_ix, self.P_dat = _first_replaced((self.P_ip, self.P_ix, self.P_dat), P)
-        self.R_ip, self.R_ix, self.R_dat = _first_replaced((self.R_ip, self.R_ix, self.R_dat), R)
+        self.P_ip, self.P_ix, P_dat = _first_replaced((self.P_ip, self.P_ix, self.P_dat), P)
+        self.R_ip, self.R_ix, R_dat = _first_replaced((self.R_ip, self.R_ix, self.R_dat), R)
+        self.P_dat = self._in_cycle(P_dat[:1]) + self.P_dat[1:]
+        self.R_dat = self._in_cycle(R_dat[:1]) + self.R_dat[1:]
 
     def residual_norm(self, b, x):
         """|b - A x| on the finest level, on all threads."""
@@ -324,7 +341,7 @@ class Hierarchy:
     def precondition(self, r):
         """z = M r, one V-cycle."""
         z = np.empty_like(r)
-        vcycle(self.A_ip, self.A_ix, self.A_dat, self.P_ip, self.P_ix, self.P_dat, self.R_ip,
+        vcycle(self.A_ip, self.A_ix, self.V_dat, self.P_ip, self.P_ix, self.P_dat, self.R_ip,
                self.R_ix, self.R_dat, self.blocks, self.coarse_inv, self.xs, self.bs, self.rs,
                self.xos, np.ascontiguousarray(r, float), z)
         return z
@@ -332,6 +349,6 @@ class Hierarchy:
     def solve(self, b, x, tol, maxiter):
         """CG on the finest level's matrix from x (updated in place; zero if x is a worse
         start than zero); (iterations, true relative residual)."""
-        return pcg(self.A_ip, self.A_ix, self.A_dat, self.P_ip, self.P_ix, self.P_dat,
-                   self.R_ip, self.R_ix, self.R_dat, self.blocks, self.coarse_inv,
+        return pcg(self.A_ip, self.A_ix, self.A_dat, self.V_dat, self.P_ip, self.P_ix,
+                   self.P_dat, self.R_ip, self.R_ix, self.R_dat, self.blocks, self.coarse_inv,
                    self.xs, self.bs, self.rs, self.xos, b, x, tol, maxiter)
