@@ -230,13 +230,20 @@ def _velocity_gradient_sums(indptr, jj, rx, ry, fij, vol, vel, a, kind, fluid_on
         b = jj[k]
         if fluid_only and not _flowing(kind[b]):
             continue
-        cu = vol[b] * (vel[b, 0] - vel[a, 0]) * fij[k]
-        cv = vol[b] * (vel[b, 1] - vel[a, 1]) * fij[k]
-        s0 += cu * rx[k]
-        s1 += cu * ry[k]
-        s2 += cv * rx[k]
-        s3 += cv * ry[k]
+        t0, t1, t2, t3 = _gradient_terms(rx, ry, fij, vol, vel, a, b, k)
+        s0 += t0
+        s1 += t1
+        s2 += t2
+        s3 += t3
     return s0, s1, s2, s3
+
+
+@njit(cache=True, inline="always")
+def _gradient_terms(rx, ry, fij, vol, vel, a, b, k):
+    """Pair k's terms of _velocity_gradient_sums: V_b (u_b - u_a) (x) grad W_ab."""
+    cu = vol[b] * (vel[b, 0] - vel[a, 0]) * fij[k]
+    cv = vol[b] * (vel[b, 1] - vel[a, 1]) * fij[k]
+    return cu * rx[k], cu * ry[k], cv * rx[k], cv * ry[k]
 
 
 @njit(cache=True, inline="always")
@@ -418,12 +425,11 @@ def _gradient_xsph_shift_sums(indptr, jj, rx, ry, wij, fij, m, rho, vol, vel, w_
     cy = 0.0
     for k in range(indptr[a], indptr[a + 1]):
         b = jj[k]
-        cu = vol[b] * (vel[b, 0] - vel[a, 0]) * fij[k]
-        cv = vol[b] * (vel[b, 1] - vel[a, 1]) * fij[k]
-        s0 += cu * rx[k]
-        s1 += cu * ry[k]
-        s2 += cv * rx[k]
-        s3 += cv * ry[k]
+        t0, t1, t2, t3 = _gradient_terms(rx, ry, fij, vol, vel, a, b, k)
+        s0 += t0
+        s1 += t1
+        s2 += t2
+        s3 += t3
         c = m / (0.5 * (rho[a] + rho[b])) * wij[k]
         xs += c * (vel[b, 0] - vel[a, 0])
         ys += c * (vel[b, 1] - vel[a, 1])
