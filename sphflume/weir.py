@@ -1,5 +1,6 @@
-"""A broad-crested weir: a block on the bed whose flat crest, long against the head over
-it, carries the flow through critical depth. The weir is read from the bed polyline (its
+"""A weir: a block on the bed. A flat crest long against the head over it (broad-crested)
+carries the flow through critical depth; over a thin plate (sharp-crested) the nappe
+springs clear. The weir is read from the bed polyline (its
 highest flat segment, above both ends of the bed) and measured on water_level.csv over the
 averaging window:
 
@@ -14,11 +15,22 @@ averaging window:
   square-edged broad-crested weir, 0.848 for 0.08 <= H1 / L <= 0.33 (Bos 1989, Discharge
   measurement structures, 3rd ed., ILRI Publ. 20, Wageningen, section 4.2; L the crest
   length). Outside that range of H1 / L the weir is short-crested or long-crested, and no
-  constant is compared."""
+  constant is compared;
+- above H1 / L = 1.5 the nappe springs clear from the crest's upstream edge and the weir
+  acts as a sharp-crested one (Bos 1989, section 1.9 and chapter 5): then also the
+  coefficient of q = C_e (2/3) (2 g)^(1/2) h^(3/2), against Rehbock's (1929)
+  C_e = 0.611 + 0.08 h / P, with h the head at the approach gauge (without Rehbock's
+  1-mm addition to h for surface tension, which a particle model does not have)."""
 
 import numpy as np
 
 BOS_CD, BOS_RANGE = 0.848, (0.08, 0.33)
+SHARP_CRESTED = 1.5  # H1 / L above which the nappe springs clear of the crest
+
+
+def rehbock(head, P):
+    """Rehbock's (1929) coefficient of a sharp-crested weir, C_e = 0.611 + 0.08 h / P."""
+    return 0.611 + 0.08 * head / P
 
 
 def crest(poly):
@@ -74,4 +86,15 @@ class Weir:
                     head_over_crest_length=ratio, discharge_coefficient=float(cd),
                     bos_1989=dict(discharge_coefficient=BOS_CD if in_range else None,
                                   valid_head_over_crest_length=list(BOS_RANGE),
-                                  ratio=float(cd / BOS_CD) if in_range else None))
+                                  ratio=float(cd / BOS_CD) if in_range else None),
+                    sharp_crested=self._sharp_crested(q, head, ratio))
+
+    def _sharp_crested(self, q, head, ratio):
+        """The sharp-crested coefficient C_e of q = C_e (2/3) (2 g)^(1/2) h^(3/2) beside
+        Rehbock's, when the nappe springs clear (H1 / L > 1.5); None otherwise."""
+        if ratio <= SHARP_CRESTED:
+            return None
+        ce = q / ((2.0 / 3.0) * np.sqrt(2.0 * self.g) * head ** 1.5)
+        ref = rehbock(head, self.P)
+        return dict(discharge_coefficient=float(ce), rehbock_1929=float(ref),
+                    ratio=float(ce / ref), head_over_crest_height=float(head / self.P))

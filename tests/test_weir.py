@@ -1,5 +1,6 @@
-"""The broad-crested weir (cases/weir.toml): the crest read from the bed, the gauges and
-the discharge coefficient of q = C_d (2/3)^(3/2) g^(1/2) H1^(3/2)."""
+"""The weirs (cases/weir.toml, broad-crested; a thin plate, sharp-crested): the crest read
+from the bed, the gauges and the discharge coefficients of q = C_d (2/3)^(3/2) g^(1/2)
+H1^(3/2) and, over a thin plate, q = C_e (2/3) (2g)^(1/2) h^(3/2)."""
 
 from pathlib import Path
 from types import SimpleNamespace
@@ -10,7 +11,7 @@ import pytest
 
 from sphflume import case as C
 from sphflume.runner import run
-from sphflume.weir import Weir, crest
+from sphflume.weir import Weir, crest, rehbock
 
 ROOT = Path(__file__).resolve().parents[1]
 CASE = ROOT / "cases" / "weir.toml"
@@ -46,6 +47,30 @@ def test_an_ideal_weir_has_a_coefficient_of_one():
     assert s["crest_depth_m"] == pytest.approx(s["critical_depth_m"], rel=1e-9)
     assert s["bos_1989"]["discharge_coefficient"] == 0.848  # H1 / L = 0.13: in its range
     assert s["bos_1989"]["ratio"] == pytest.approx(1 / 0.848)
+
+
+PLATE = [[0.0, 0.0], [1.0, 0.0], [1.0, 0.1], [1.02, 0.1], [1.02, 0.0], [2.0, 0.0]]
+
+
+def test_a_thin_plate_is_measured_as_a_sharp_crested_weir():
+    """H1 / L > 1.5: q = C_e (2/3) (2g)^(1/2) h^(3/2) beside Rehbock's 0.611 + 0.08 h / P;
+    a broad crest (H1 / L = 0.13 above) gets no such entry."""
+    geo = SimpleNamespace(poly=np.array(PLATE), bed_height=lambda x: np.zeros_like(x))
+    weir = Weir(SimpleNamespace(fluid=SimpleNamespace(gravity=9.81)), geo)
+    h, P = 0.05, 0.1
+    q = rehbock(h, P) * (2 / 3) * np.sqrt(2 * 9.81) * h ** 1.5
+    xs = np.arange(0.01, 2.0, 0.02)
+    table = pd.DataFrame({"t_s": 10.0, "x_m": xs, "eta_m": np.where(xs < 1.0, P + h, 0.05),
+                          "q_m2_per_s": q})
+    s = weir.summary(table)
+    assert rehbock(h, P) == pytest.approx(0.651)
+    assert s["head_m"] == pytest.approx(h) and s["head_over_crest_length"] > 1.5
+    assert s["sharp_crested"]["discharge_coefficient"] == pytest.approx(0.651, rel=1e-9)
+    assert s["sharp_crested"]["ratio"] == pytest.approx(1.0, rel=1e-9)
+    assert s["bos_1989"]["discharge_coefficient"] is None
+    block = Weir(SimpleNamespace(fluid=SimpleNamespace(gravity=9.81)),
+                 SimpleNamespace(poly=np.array(BLOCK), bed_height=lambda x: np.zeros_like(x)))
+    assert block.summary(_levels(0.162, 0.0226, 0.137))["sharp_crested"] is None
 
 
 def test_no_weir_in_a_flat_channel():
