@@ -180,7 +180,7 @@ def hybrid_sweep(ip, ix, dat, x, xo, b, nblocks, forward):
 @njit(cache=True)
 def _dense_solve(inv, b, x):
     """x = inv b, the sum over a row in four running parts (a single running sum is one
-    long chain of dependent additions: 4x slower at 237 rows). Not BLAS: its threads
+    long chain of dependent additions: twice as slow at 237 rows). Not BLAS: its threads
     would compete with numba's for the same cores."""
     n = b.shape[0]
     m = n - n % 4
