@@ -213,10 +213,10 @@ class DamBreak:
         """Each wall sensor's measures in (t sqrt(g/H), p / (rho g H)), smoothed over
         bins of 0.05, and at Buchner's sensor in his set-up the same measures of his
         record and the RMS difference at his times."""
-        out = []
+        out, buchner = [], self.buchner_probe()
         for y, (_, _, Ts, Ps) in zip(self.wall_probes, self.wall_records(table).values()):
             row = dict(y_m=y, smoothing_T=0.05, **pressure_measures(Ts, Ps))
-            if y == self.buchner_probe():
+            if y == buchner:
                 ref = BUCHNER[BUCHNER[:, 0] <= Ts[-1]]
                 rms = np.sqrt(np.mean((np.interp(ref[:, 0], Ts, Ps) - ref[:, 1]) ** 2))
                 row["buchner_2002"] = dict(

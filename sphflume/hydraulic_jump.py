@@ -75,11 +75,11 @@ class HydraulicJump:
         fr1 = q1 / (y1 * np.sqrt(self.g * y1))
         reach = np.flatnonzero((x > toe) & (mean >= y1 + 0.95 * (y2 - y1)))
         length = float(x[reach[0]] - toe) if reach.size else None
+        belanger = float(belanger_ratio(fr1))
         return dict(toe_x_m=toe, toe_drift_m_per_s=drift, toe_std_m=float(np.std(toes[ok])),
                     upstream_depth_m=y1, downstream_depth_m=y2, discharge_m2_per_s=q1,
                     froude_upstream=float(fr1), measured_ratio=y2 / y1,
-                    belanger_ratio=float(belanger_ratio(fr1)),
-                    ratio_over_belanger=float(y2 / y1 / belanger_ratio(fr1)),
+                    belanger_ratio=belanger, ratio_over_belanger=y2 / y1 / belanger,
                     jump_length_m=length,
                     jump_length_over_y2=None if length is None else length / y2,
                     peterka_length_over_y2=6.1 if fr1 >= 4.5 else None)

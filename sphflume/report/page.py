@@ -258,14 +258,15 @@ def _run_figures(d, case, s):
             field, f"{name}: time-averaged velocity", s.data.get("recirculation")),
             "Figs. 2, 3, 5: the time-averaged velocity, vectors and streamlines"))
     if (d / "front.csv").is_file():
+        front = pd.read_csv(d / "front.csv")
         refs = REFERENCES if references_apply(case.flow.depth, case.flow.column_width) else {}
         out.append(Figure(f"{slug(d)}-front", figures.front_figure(
-            pd.read_csv(d / "front.csv"), refs, f"{name}: the surge front"),
+            front, refs, f"{name}: the surge front"),
             "the dam break's surge front against the experiments"))
         probes = case.output.wall_probes
         if probes:
             H = case.flow.depth
-            recs = wall_records(pd.read_csv(d / "front.csv"), probes, case.fluid.gravity, H,
+            recs = wall_records(front, probes, case.fluid.gravity, H,
                                 case.fluid.rho0 * case.fluid.gravity * H)
             buchner = lookup(s.data, "dam_break.wall_pressure.0.buchner_2002")
             out.append(Figure(f"{slug(d)}-wall-pressure", figures.wall_pressure_figure(
