@@ -109,7 +109,7 @@ class RadiatingOutflow(ExtrapolatedOutflow):
     """outflow.velocity = 'radiating': rows (u and v those of the tailwater gauge's rows,
     p that beside x_out) scaled to the discharge
     q_in + c (eta - D) + c J, eta the depth at a gauge upstream of the outlet's
-    drawdown, D = outflow.level - bed the tailwater depth and c = sqrt(g d). The
+    drawdown, D = outflow.level - bed the tailwater depth and c = sqrt(g D). The
     c (eta - D) part is Sommerfeld's condition for the long wave (its flux perturbation
     is c eta'), so that long waves leave the flume.
     J = int (eta - D) dt / T_i is the tailgate's slow hand: the rows' discharge is not
@@ -127,8 +127,12 @@ class RadiatingOutflow(ExtrapolatedOutflow):
 
     def __init__(self, case, geometry):
         super().__init__(case, geometry)
-        # long-wave speed (gravity normal to the bed)
-        self.c_wave = float(np.sqrt(abs(case.gvec[1]) * case.flow.depth))
+        self.tailwater = case.outflow.level - self.yb  # the depth the outflow holds
+        # the long wave's speed where it leaves, in the tailwater (gravity normal to the
+        # bed): under a hydraulic jump's tailwater, the fed depth's speed (y1 = 0.04 m
+        # against D = 0.144 m, half of it) drained the flume too slowly, and the jump
+        # travelled upstream while the level rose (docs/measurements.md)
+        self.c_wave = float(np.sqrt(abs(case.gvec[1]) * self.tailwater))
         # in a flume shorter than 8 W the gauge keeps to its last half, clear of the inlet
         self.window = min(max(0.1, 4 * case.h), 0.25 * geometry.x_out)
         self.gauge = (geometry.x_out - 2 * self.window, geometry.x_out - self.window)
@@ -140,10 +144,9 @@ class RadiatingOutflow(ExtrapolatedOutflow):
         self.t_integral = 4 * geometry.x_out / self.c_wave
         self.eta = None
         self.held = 0.0  # J (m)
-        self.tailwater = case.outflow.level - self.yb  # the depth the outflow holds
         # J is kept within 5% of the depth: a start far from the level (a plug, a dry
         # outlet) must not wind it up
-        self.held_limit = 0.05 * case.flow.depth
+        self.held_limit = 0.05 * self.tailwater
         self.rating = case.uniform_discharge if case.outflow.control == "normal-depth" else None
 
     def gauged(self, parts):
