@@ -16,7 +16,10 @@ window, each column's depth = eta - bed:
 - the jump's length, from the toe to where the time-mean depth first reaches
   y1 + 0.95 (y2 - y1), against about 6 y2 (Peterka 1958, Hydraulic design of stilling
   basins and energy dissipators, USBR Engineering Monograph 25: L / y2 = 6.1 for
-  4.5 < Fr1 < 13; below Fr1 = 4.5 his curve falls, and it is not given here)."""
+  4.5 < Fr1 < 13; below Fr1 = 4.5 his curve falls, and it is not given here);
+- the roller's length, from the averaged velocity field (flow_field.npz): the reach from
+  the toe over which the time-mean u at each column's highest wet point runs upstream
+  (the surface roller's reversed flow), to the last column of that reach."""
 
 import numpy as np
 
@@ -48,8 +51,9 @@ class HydraulicJump:
             return cls(case, geometry)
         return None
 
-    def summary(self, table):
-        """summary.json's `hydraulic_jump` from water_level.csv rows in the window."""
+    def summary(self, table, field=None):
+        """summary.json's `hydraulic_jump` from water_level.csv rows in the window, and
+        the roller from the averaged velocity field (flow_field.npz's x, y, u), if given."""
         depth = table.pivot(index="t_s", columns="x_m", values="eta_m")
         x = depth.columns.to_numpy()
         depth = depth - self.bed(x)
@@ -76,10 +80,36 @@ class HydraulicJump:
         reach = np.flatnonzero((x > toe) & (mean >= y1 + 0.95 * (y2 - y1)))
         length = float(x[reach[0]] - toe) if reach.size else None
         belanger = float(belanger_ratio(fr1))
+        roller = None if field is None else roller_length(field, toe, D)
         return dict(toe_x_m=toe, toe_drift_m_per_s=drift, toe_std_m=float(np.std(toes[ok])),
                     upstream_depth_m=y1, downstream_depth_m=y2, discharge_m2_per_s=q1,
                     froude_upstream=float(fr1), measured_ratio=y2 / y1,
                     belanger_ratio=belanger, ratio_over_belanger=y2 / y1 / belanger,
                     jump_length_m=length,
                     jump_length_over_y2=None if length is None else length / y2,
-                    peterka_length_over_y2=6.1 if fr1 >= 4.5 else None)
+                    peterka_length_over_y2=6.1 if fr1 >= 4.5 else None,
+                    roller_length_m=roller,
+                    roller_length_over_y2=None if roller is None else roller / y2)
+
+
+def surface_velocity(field):
+    """Per column of the averaged field: the time-mean u at its highest wet point (NaN
+    where the column is never wet)."""
+    u = np.asarray(field["u"], float)  # (rows y, columns x)
+    wet = np.isfinite(u)
+    top = np.where(wet.any(axis=0), u.shape[0] - 1 - np.argmax(wet[::-1], axis=0), 0)
+    return np.where(wet.any(axis=0), u[top, np.arange(u.shape[1])], np.nan)
+
+
+def roller_length(field, toe, depth):
+    """The roller's length (m): from the toe to the last column of the first reach of
+    reversed surface velocity that starts within `depth` of it; 0 if there is none."""
+    x = np.asarray(field["x"], float)
+    back = surface_velocity(field) < 0.0
+    start = np.flatnonzero(back & (x >= toe - depth) & (x <= toe + depth))
+    if not start.size:
+        return 0.0
+    k = start[0]
+    while k + 1 < x.size and back[k + 1]:
+        k += 1
+    return float(x[k] - toe)

@@ -59,3 +59,23 @@ def test_only_a_supercritical_feed_under_a_tailwater_is_a_jump():
     bumpy = SimpleNamespace(poly=np.array([[0.0, 0.0], [1.0, 0.1], [2.5, 0.0]]),
                             bed_height=GEO.bed_height)
     assert HydraulicJump.of(_case(), bumpy) is None
+
+
+def test_the_roller_is_the_reversed_surface_flow_after_the_toe():
+    """A made field: u = -0.2 m/s at the surface from 0.9 to 1.3 m (the roller), 0.5 m/s
+    below it and elsewhere; rows above each column's surface never wet (NaN)."""
+    y1, q = 0.04, 0.072
+    y2 = y1 * belanger_ratio(q / (y1 * np.sqrt(9.81 * y1)))
+    x = np.arange(0.005, 2.5, 0.01)
+    y = np.arange(0.0025, 0.2, 0.01)
+    eta = np.where(x < 0.9, y1, y2)
+    u = np.where(y[:, None] < eta[None, :], 0.5, np.nan)
+    top = (y[:, None] < eta[None, :]) & (y[:, None] >= eta[None, :] - 0.01)
+    u[top & ((x >= 0.9) & (x <= 1.3))[None, :]] = -0.2
+    table = _jump(0.9, y1, y2, q, 0.01)  # a sharp rise: the toe at 0.9 m
+    s = HydraulicJump(_case(), GEO).summary(table, {"x": x, "u": u})
+    assert s["roller_length_m"] == pytest.approx(1.3 - s["toe_x_m"], abs=0.011)
+    assert s["roller_length_over_y2"] == pytest.approx(s["roller_length_m"] / y2)
+    # no reversed surface flow: a roller of length zero; no field: not measured
+    assert HydraulicJump(_case(), GEO).summary(table, {"x": x, "u": np.abs(u)})["roller_length_m"] == 0.0
+    assert HydraulicJump(_case(), GEO).summary(table)["roller_length_m"] is None

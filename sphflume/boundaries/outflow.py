@@ -91,8 +91,11 @@ class ExtrapolatedOutflow(FrozenOutflow):
         u = np.maximum(u, 0.0)
         q = u[ok].sum() * self.dx
         q_out = self.target_discharge(parts, q_in, dt)
-        if q > 0 and q_out > 0:
-            u *= q_out / q
+        if q > 0:
+            # a target at or below zero shuts the outlet, as a tailgate closed while the
+            # flume fills: left unscaled, the rows let a supercritical stream run out
+            # (a hydraulic jump's tailwater, 0.144 m over y1 = 0.04 m, never rose)
+            u *= max(q_out, 0.0) / q
         y = parts.pos[out, 1]
         row = row_of(y, self.yb, self.dx, u.size)
         parts.vel[out, 0] = u[row]

@@ -55,7 +55,13 @@ def summarise(case, sim, sampler, out, wall, particle_steps):
         found = kind.of(case, sim.geometry) if sim.flume.flowing else None
         if found is not None and (out / "water_level.csv").exists():
             levels = pd.read_csv(out / "water_level.csv")
-            s[key] = found.summary(levels[levels["t_s"] >= sim.t - case.output.average_window])
+            window = levels[levels["t_s"] >= sim.t - case.output.average_window]
+            field = out / "flow_field.npz"
+            if key == "hydraulic_jump" and field.exists():
+                with np.load(field) as f:
+                    s[key] = found.summary(window, {k: f[k] for k in ("x", "u")})
+            else:
+                s[key] = found.summary(window)
     if case.flow.column_width is not None and (out / "front.csv").exists():
         s["dam_break"] = _dam_break(case, sim, out)
     if "profile_l2_error" in s and s.get("sections"):
