@@ -154,7 +154,7 @@ def weir_crest(sim):
 
 def jump_tailwater(sim):
     """The jump's case is recognised (a supercritical feed under a tailwater), and the
-    tailgate holds the water back: after 0.3 s the outflow has deleted 188 of the 864
+    tailgate holds the water back: after 0.3 s the outflow has deleted 8 of the 864
     particles the piston fed (829 with outflow.level at the fed depth)."""
     from sphflume.hydraulic_jump import HydraulicJump
     assert HydraulicJump.of(sim.case, sim.geometry) is not None

@@ -120,7 +120,9 @@ class Averages:
         L = case.flume.length
         self.level = WaterLevel(0.0, L, 2 * dx, dx)
         self.eta_sum, self.eta_n = np.zeros(self.level.n), np.zeros(self.level.n)
-        top = geometry.surface + max(0.5 * geometry.depth, 3 * dx)  # above any surface
+        # above any surface: the fed one's, or a tailwater held higher (a jump's)
+        surface = max(geometry.surface, case.outflow.level or -np.inf)
+        top = surface + max(0.5 * geometry.depth, 3 * dx)
         self.sections = []
         for x in case.output.sections:
             bed = float(geometry.bed_height(x))
