@@ -202,9 +202,15 @@ class RadiatingOutflow(ExtrapolatedOutflow):
             # the gauged depth, so a flood wave leaves at its own depth
             return self.rating(self.eta)
         rise = self.eta - self.tailwater
-        self.held = float(np.clip(self.held + dt * rise / self.t_integral,
-                                  -self.held_limit, self.held_limit))
-        return q_in + self.c_wave * (rise + self.held)
+        held = float(np.clip(self.held + dt * rise / self.t_integral,
+                             -self.held_limit, self.held_limit))
+        q = q_in + self.c_wave * (rise + held)
+        if q > 0.0:
+            # J stands still while the outlet is shut (the filling under a jump's
+            # tailwater wound it to its limit, and the flume then filled past the level
+            # for the seconds J took to unwind)
+            self.held = held
+        return q
 
     def state(self):
         return dict(deleted=self.deleted, eta=self.eta, held=self.held)
