@@ -7,6 +7,7 @@ import numpy as np
 from .advection import Advection
 from .free_surface import FreeSurface
 from .geometry import build
+from .hydraulic_jump import HydraulicJump, belanger_ratio
 from .hydrostatic import SPLITS
 from .momentum import Momentum
 from .particles import FLUID, MIRROR, OUTFLOW, PARKED
@@ -159,9 +160,25 @@ class Simulation:
 
     def stop_at_escape(self, out, leak):
         """numerics.leak = 'stop': a fatal health condition."""
+        if (leak & self.inflow.behind(self.parts)).any():
+            self._fatal("fluid pushed back through the inflow (the flow at the inlet runs "
+                        f"upstream{self._drowned_jump()})", leak)
         if leak.any():
             self._fatal("leak: fluid crossed the bed or a wall", leak)
         self._fatal("fluid left the computational domain", out)
+
+    def _drowned_jump(self):
+        """Advice when a hydraulic jump reached the inlet: its tailwater against the fed
+        stream's conjugate depth (Belanger's)."""
+        if HydraulicJump.of(self.case, self.geometry) is None:
+            return ""
+        c = self.case
+        y2 = c.flow.depth * belanger_ratio(c.flow.feed_velocity
+                                           / math.sqrt(c.fluid.gravity * c.flow.depth))
+        return (f": the hydraulic jump reached the inlet, drowned by a tailwater, outflow.level = "
+                f"{c.outflow.level:g} m, too high for the fed stream, whose conjugate depth "
+                f"is {y2:.3g} m and falls as the bed's friction deepens the stream; lower "
+                "outflow.level")
 
     def count_escaped(self, out, leak):
         """numerics.leak = 'count': removed and counted as lost."""

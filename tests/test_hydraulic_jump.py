@@ -79,3 +79,19 @@ def test_the_roller_is_the_reversed_surface_flow_after_the_toe():
     # no reversed surface flow: a roller of length zero; no field: not measured
     assert HydraulicJump(_case(), GEO).summary(table, {"x": x, "u": np.abs(u)})["roller_length_m"] == 0.0
     assert HydraulicJump(_case(), GEO).summary(table)["roller_length_m"] is None
+
+
+def test_a_jump_pushed_to_the_inlet_stops_with_the_tailwater_to_lower():
+    """Fluid pushed back through the piston stops the run (an inflow cannot reflect it),
+    and in a jump's case the message names the tailwater against the fed stream's
+    conjugate depth, 3.59 y1 at Fr1 = 2.87."""
+    from sphflume import case as C
+    from sphflume.particles import FLUID
+    from sphflume.simulation import Simulation, SimulationError
+
+    sim = Simulation(C.load("hydraulic-jump", ["numerics.dx=0.005", "flume.length=1.0"]))
+    f = np.flatnonzero(sim.parts.kind == FLUID)
+    sim.parts.pos[f[0]] = (-0.035, 0.02)  # behind the piston's three columns
+    with pytest.raises(SimulationError, match=r"pushed back through the inflow.*"
+                       r"outflow.level = 0.144 m.*conjugate depth is 0.144 m"):
+        sim.remove_escaped()
