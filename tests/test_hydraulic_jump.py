@@ -93,5 +93,5 @@ def test_a_jump_pushed_to_the_inlet_stops_with_the_tailwater_to_lower():
     f = np.flatnonzero(sim.parts.kind == FLUID)
     sim.parts.pos[f[0]] = (-0.035, 0.02)  # behind the piston's three columns
     with pytest.raises(SimulationError, match=r"pushed back through the inflow.*"
-                       r"outflow.level = 0.144 m.*conjugate depth is 0.144 m"):
+                       r"outflow.level = 0.124 m.*conjugate depth is 0.144 m"):
         sim.remove_escaped()
