@@ -51,17 +51,15 @@ def summarise(case, sim, sampler, out, wall, particle_steps):
         s["standing_wave"] = _standing_wave(case, out)
     if case.inflow.hydrograph and (out / "water_level.csv").exists():
         s["flood_wave"] = FloodWave(case).summary(pd.read_csv(out / "water_level.csv"))
-    for key, kind in (("weir", Weir), ("hydraulic_jump", HydraulicJump)):
-        found = kind.of(case, sim.geometry) if sim.flume.flowing else None
-        if found is not None and (out / "water_level.csv").exists():
-            levels = pd.read_csv(out / "water_level.csv")
-            window = levels[levels["t_s"] >= sim.t - case.output.average_window]
-            field = out / "flow_field.npz"
-            if key == "hydraulic_jump" and field.exists():
-                with np.load(field) as f:
-                    s[key] = found.summary(window, {k: f[k] for k in ("x", "u")})
-            else:
-                s[key] = found.summary(window)
+    weir, jump = ((kind.of(case, sim.geometry) if sim.flume.flowing else None)
+                  for kind in (Weir, HydraulicJump))
+    if (weir or jump) and (out / "water_level.csv").exists():
+        levels = pd.read_csv(out / "water_level.csv")
+        window = levels[levels["t_s"] >= sim.t - case.output.average_window]
+        if weir is not None:
+            s["weir"] = weir.summary(window)
+        if jump is not None:
+            s["hydraulic_jump"] = jump.summary(window, _flow_field(out))
     if case.flow.column_width is not None and (out / "front.csv").exists():
         s["dam_break"] = _dam_break(case, sim, out)
     if "profile_l2_error" in s and s.get("sections"):
@@ -73,6 +71,14 @@ def summarise(case, sim, sampler, out, wall, particle_steps):
                                           sim.geometry.depth, sim.geometry.poly),
                  out / "particles.png", dpi=110)
     return s
+
+
+def _flow_field(out):
+    """The averaged field's x and u (flow_field.npz), or None if the run wrote none."""
+    if not (out / "flow_field.npz").exists():
+        return None
+    with np.load(out / "flow_field.npz") as f:
+        return {k: f[k] for k in ("x", "u")}
 
 
 def _standing_wave(case, out):
