@@ -124,11 +124,13 @@ def test_the_tailgate_integral_grows_with_a_standing_offset_and_is_bounded(chann
 
 def test_the_radiating_outflow_holds_the_tailwater_level_it_is_given(channel_case):
     """outflow.level 1 cm above the uniform flow's: on the initial water the outflow
-    drains less than the inflow feeds, by sqrt(g d) x 1 cm, until the level stands there."""
+    drains less than the inflow feeds, by c x 1 cm with c = sqrt(g D) the long wave's
+    speed in the tailwater D = 0.11 m, until the level stands there."""
     c = channel_case(outflow={"velocity": "radiating", "level": 0.11})
     sim = Simulation(c)
     q_in = sim.inflow.discharge(0.0)
-    expect = q_in - math.sqrt(abs(c.gvec[1]) * c.flow.depth) * 0.01 * (
+    assert sim.outflow.tailwater == pytest.approx(0.11)
+    expect = q_in - math.sqrt(abs(c.gvec[1]) * 0.11) * 0.01 * (
         1 + 1e-3 / sim.outflow.t_integral)
     assert abs(sim.outflow.target_discharge(sim.parts, q_in, 1e-3) - expect) < 1e-9
 
@@ -185,3 +187,20 @@ def test_a_short_flumes_gauge_keeps_to_its_last_half(channel_case):
     assert out.window == pytest.approx(0.075)
     assert out.gauge == pytest.approx((0.15, 0.225))
     assert abs(out.outlet_depth(sim.parts) - c.flow.depth) < 1e-9
+
+
+def test_an_outlet_asked_for_no_discharge_is_shut_and_its_integral_stands(channel_case):
+    """A tailwater 0.2 m above the water (a jump's, over a flume still at the fed depth):
+    the target c (eta - D) + q_in is below zero, so the outflow rows stand still
+    (unscaled, they let the stream run out) and J does not wind up while they do."""
+    from sphflume.particles import OUTFLOW
+    c = channel_case(outflow={"velocity": "radiating", "level": 0.3})
+    sim = Simulation(c)
+    out, P, q_in = sim.outflow, sim.parts, sim.inflow.discharge(0.0)
+    assert q_in + out.c_wave * (out.outlet_depth(P) - out.tailwater) < 0
+    assert (P.kind == OUTFLOW).sum() > 0  # the water past x_out starts as the outflow's
+    out.held = 0.0
+    for _ in range(20):
+        out.prescribe(P, q_in, 0.01)
+    assert out.held == 0.0
+    assert np.all(P.vel[P.kind == OUTFLOW, 0] == 0.0)
