@@ -223,3 +223,15 @@ def test_the_steep_trench_slows_the_near_bed_flow_at_the_slope_s_foot(coarse_tre
     assert floor["depth_m"] == pytest.approx(0.39 + 0.175, abs=0.03)
     # the discharge through the floor's section is the inflow's
     assert floor["u_mean_m_per_s"] * floor["depth_m"] == pytest.approx(0.51 * 0.39, rel=0.05)
+
+
+def test_the_flow_field_reaches_a_tailwater_above_the_fed_surface(channel_case):
+    """A jump's tailwater (outflow.level 0.3 m over a 0.1-m feed) stands above the fed
+    surface: the averaged field's grid and the sections reach over it (they stopped at
+    the fed surface + d/2, 0.15 m), and a level at the fed surface leaves them as they were."""
+    high = channel_case(outflow={"level": 0.3})
+    geo = build(high)[1]
+    assert Averages(high, geo).grid_y.max() > 0.3
+    assert Averages(high, geo).sections[0][2].max() > 0.3
+    plain = channel_case()
+    assert Averages(plain, build(plain)[1]).grid_y.max() < 0.16
