@@ -80,9 +80,10 @@ def test_no_weir_in_a_flat_channel():
 
 @pytest.mark.slow
 def test_the_weir_passes_its_flow_through_critical_depth(tmp_path):
-    """The shipped weir (dx = 0.01, 20 s, the window 12-20 s), measured 2026-12-25: C_d =
-    0.790 (Bos's 0.848), q over the crest 1.012 of the feed, the crest's middle 1.24 y_c
-    deep (above critical: the critical section lies towards the crest's downstream end)."""
+    """The shipped weir (dx = 0.01, 20 s, the window 12-20 s), measured 2026-12-25 at
+    4b04a2a: C_d = 0.795 (Bos's 0.848), q over the crest 1.015 of the feed, the crest's
+    middle 1.23 y_c deep (above critical: the critical section lies towards the crest's
+    downstream end)."""
     s = run(C.load(CASE, ["output.vtu=false"]), tmp_path, quiet=True)
     assert s["status"] == "finished" and s["particles_lost"] == 0
     w = s["weir"]
