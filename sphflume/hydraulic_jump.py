@@ -53,7 +53,7 @@ class HydraulicJump:
 
     def summary(self, table, field=None):
         """summary.json's `hydraulic_jump` from water_level.csv rows in the window, and
-        the roller from the averaged velocity field (flow_field.npz's x, y, u), if given."""
+        the roller from the averaged velocity field (flow_field.npz's x and u), if given."""
         depth = table.pivot(index="t_s", columns="x_m", values="eta_m")
         x = depth.columns.to_numpy()
         depth = depth - self.bed(x)
