@@ -86,12 +86,16 @@ class MixingLength(EddyViscosity):
         self.level = WaterLevel(geometry.x_min, geometry.x_max, 2 * dx, dx)
 
     def local_depth(self, parts):
+        """(D, s): the local depth eta(x) - bed(x) and each particle's depth s = eta(x) - y
+        under the water level, both along the vertical."""
         eta = self.level.at(parts.pos[:, 0], self.level.level(parts.kind, parts.pos))
-        return np.maximum(eta - bed_height(self.poly, parts.pos[:, 0]), 1e-12)
+        depth = np.maximum(eta - bed_height(self.poly, parts.pos[:, 0]), 1e-12)
+        return depth, eta - parts.pos[:, 1]
 
     def coefficients(self, parts, dummies):
         y = distance_to_polyline(parts.pos, self.poly)
-        lm = mixing_length(y, self.local_depth(parts), self.u_star, self.nu, KAPPA, ks=self.ks)
+        depth, below = self.local_depth(parts)
+        lm = mixing_length(y, depth, self.u_star, self.nu, KAPPA, ks=self.ks, below=below)
         lm[dummies] = lm[parts.partner[dummies]]  # as their gradient: the wall's
         l2 = np.asarray(lm, float) ** 2
         return l2, l2 / np.sqrt(C_MU)
@@ -100,19 +104,29 @@ class MixingLength(EddyViscosity):
 MODELS = {"none": Laminar, "sps": SPS, "mixing-length": MixingLength}  # turbulence.model
 
 
-def mixing_length(y, depth, u_star, nu, kappa=KAPPA, a_plus=VAN_DRIEST_A, ks=0.0):
+def mixing_length(y, depth, u_star, nu, kappa=KAPPA, a_plus=VAN_DRIEST_A, ks=0.0,
+                  below=None):
     """Prandtl's mixing length of a uniform open-channel flow, l = kappa y (1 - y/d)^(1/2)
     (Nezu & Nakagawa 1993) times van Driest's damping 1 - exp(-(y+ + dy+)/A+), y+ =
     y u*/nu, A+ = 26, with Cebeci & Chang's (1978) shift of a rough bed dy+ = 0.9
-    (k_s+^(1/2) - k_s+ exp(-k_s+/6)) (no damping on a fully rough bed); zero at and above
-    the surface; depth may vary per particle. With nu_T = l^2 |S| the uniform flow's
-    stress u*^2 (1 - y/d) gives du/dy = u*/(kappa y): the log law across the depth."""
+    (k_s+^(1/2) - k_s+ exp(-k_s+/6)) (no damping on a fully rough bed); depth may vary per
+    particle. With nu_T = l^2 |S| the uniform flow's stress u*^2 (1 - y/d) gives
+    du/dy = u*/(kappa y): the log law across the depth.
+
+    y is the distance to the bed; the surface factor (1 - y/d) is the particle's depth
+    under the surface over the local depth, below/depth (below defaults to depth - y, a
+    flat bed's), so that l is zero at and above the surface over a sloping bed too. There
+    the wall distance is shorter than the height: y/d stays at cos(theta) at the
+    surface of a slope theta (l = 0.05 m over trench-1in3's 1:3 slope), and the k that
+    the surface particles' own strain gives them then accelerates them without bound."""
+    y = np.asarray(y, float)
     depth = np.asarray(depth, float)
-    eta = np.clip(np.asarray(y, float) / depth, 0.0, 1.0)
+    below = depth - y if below is None else np.asarray(below, float)
+    under = np.clip(below / depth, 0.0, 1.0)
     ks_plus = ks * u_star / nu
     shift = 0.9 * (np.sqrt(ks_plus) - ks_plus * np.exp(-ks_plus / 6.0))
     damp = 1.0 - np.exp(-(np.maximum(y, 0.0) * u_star / nu + shift) / a_plus)
-    return kappa * eta * depth * np.sqrt(1.0 - eta) * damp
+    return kappa * np.clip(y, 0.0, depth) * np.sqrt(under) * damp
 
 
 @njit(cache=True, parallel=True)

@@ -110,6 +110,22 @@ def test_mixing_length_carries_the_uniform_flow_stress():
                                                            nu, kappa), 0.0)
 
 
+def test_mixing_length_vanishes_at_the_surface_over_a_slope():
+    """Over a 1:3 slope the wall distance of a surface particle is cos(theta) of its
+    height: the surface factor comes from its depth under the surface, so l is zero at
+    the surface and above it, and at mid-depth it is kappa y (1/2)^(1/2)."""
+    depth = 0.57
+    cos = 3.0 / np.hypot(3.0, 1.0)
+    height = np.array([depth, 1.2 * depth, 0.5 * depth])
+    lm = turbulence.mixing_length(cos * height, depth, 0.04, 1e-6, ks=0.025,
+                                  below=depth - height)
+    np.testing.assert_array_equal(lm[:2], 0.0)
+    np.testing.assert_allclose(lm[2], 0.41 * cos * 0.5 * depth * np.sqrt(0.5), rtol=1e-6)
+    # without `below`, a flat bed's: the surface factor from y
+    flat = turbulence.mixing_length(cos * height, depth, 0.04, 1e-6, ks=0.025)
+    assert flat[0] > 0.04
+
+
 def test_rough_bed_mixing_length_is_undamped():
     """On a fully rough bed (k_s+ = 1000) Cebeci & Chang's shift removes van Driest's
     damping: l = kappa y (1 - y/d)^(1/2) to 0.02% from the first particle up (y+ = 200), and the rough
@@ -142,6 +158,7 @@ def test_mixing_length_follows_the_local_depth_over_a_trench():
     np.testing.assert_allclose(level.level(kind, pos), 0.2, atol=1e-12)
     model = turbulence.MixingLength.__new__(turbulence.MixingLength)
     model.poly, model.level = poly, level
-    D = model.local_depth(SimpleNamespace(kind=kind, pos=pos))
+    D, below = model.local_depth(SimpleNamespace(kind=kind, pos=pos))
     np.testing.assert_allclose(D, 0.2 - np.interp(pos[:, 0], poly[:, 0], poly[:, 1]), atol=1e-12)
+    np.testing.assert_allclose(below, 0.2 - pos[:, 1], atol=1e-12)
     assert D.min() == pytest.approx(0.2) and D.max() == pytest.approx(0.35)
