@@ -15,7 +15,7 @@ from numba import njit, prange
 from . import operators as op
 from .constants import C_MU, KAPPA, VAN_DRIEST_A
 from .geometry import bed_height, distance_to_polyline
-from .particles import DUMMY, INFLOW_DUMMY
+from .particles import DUMMY, INFLOW_DUMMY, MIRROR
 from .water_level import WaterLevel
 
 
@@ -96,7 +96,9 @@ class MixingLength(EddyViscosity):
         y = distance_to_polyline(parts.pos, self.poly)
         depth, below = self.local_depth(parts)
         lm = mixing_length(y, depth, self.u_star, self.nu, KAPPA, ks=self.ks, below=below)
-        lm[dummies] = lm[parts.partner[dummies]]  # as their gradient: the wall's
+        # as their gradient: dummies the wall's, mirror ghosts their source's
+        copies = dummies | (parts.kind == MIRROR)
+        lm[copies] = lm[parts.partner[copies]]
         l2 = np.asarray(lm, float) ** 2
         return l2, l2 / np.sqrt(C_MU)
 
