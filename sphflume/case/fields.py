@@ -229,8 +229,8 @@ class TurbulenceSection:
     model: Literal["none", "sps", "mixing-length"] = F(
         "none", "'none' (laminar: nu0 only), 'sps' (sub-particle-scale stress, Gotoh "
                    "et al. 2001, eqs. 3, 4, 17) or 'mixing-length' (the same stress with nu_T = "
-                   "l^2 |S|, l = kappa y (1 - y/D)^(1/2), y the distance to the bed, D the local "
-                   "depth, with van Driest damping (shifted by bed.roughness): an eddy "
+                   "l^2 |S|, l = kappa y (s/D)^(1/2), y the distance to the bed, s the depth under "
+                   "the surface, D the local depth, with van Driest damping (shifted by bed.roughness): an eddy "
                    "viscosity that carries a uniform flow's shear stress; cs and ci unused)")
     cs: float = F(0.1, "Smagorinsky constant Cs of eq. (4), nu_T = (Cs dx)^2 |S|", "-", lo=0.0,
                   hi=1.0)
