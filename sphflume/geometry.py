@@ -173,7 +173,7 @@ def build(case):
     outflow), every choice made once from its registry."""
     flume = FLUMES[case.flume.type](case)
     geo = frame(case, flume)
-    bed = boundaries.BEDS[case.bed.treatment](case, geo)
+    bed = boundaries.make_bed(case, geo)
     inflow, outflow = flume.ends(geo)
     parts = lay(case, flume, geo, bed, inflow)
     return parts, geo, flume, bed, inflow, outflow

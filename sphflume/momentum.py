@@ -38,7 +38,9 @@ class CorrectedGradient(SymmetricGradient):
 GRADIENTS = {"symmetric": SymmetricGradient, "corrected": CorrectedGradient}
 
 
-WALL_VELOCITIES = {"zero": 0, "extrapolated": 1}  # bed.wall_velocity, as the operator's mode
+# bed.wall_velocity, as the operator's mode; 'slip' starts from the wall's own velocity,
+# which the slipping bed replaces (boundaries.slip_wall)
+WALL_VELOCITIES = {"zero": 0, "extrapolated": 1, "slip": 0}
 
 
 class Momentum:
@@ -61,6 +63,7 @@ class Momentum:
         nb, kind, bed = f.nb, f.kind, self.bed
         vb = op.shepard_fluid_velocity(nb.indptr, nb.j, nb.wij, kind, parts.vel, parts.vel,
                                        self.wall_mode, parts.n_boundary)
+        bed.present_velocity(vb, parts, nb)
         # a laminar model's stress is None: the operator is then compiled without the
         # stress divergence (eq. 17), not run over zeros
         T = self.turbulence.stress(parts, f, vb, bed)

@@ -148,6 +148,32 @@ def summation_density(indptr, wij, m, h):
 
 
 @njit(cache=True, parallel=True)
+def shepard_fluid_average(indptr, jj, wij, kind, field, n_boundary):
+    """The Shepard average sum_b f_b W_ab / sum_b W_ab of a field (N, k) over the flowing
+    neighbours of each WALL / DUMMY particle in [0, n_boundary): the fluid's value beside
+    the wall. Returns (average, found); a wall particle with no flowing neighbour keeps
+    its own value, found False."""
+    out = field.copy()
+    found = np.zeros(field.shape[0], np.bool_)
+    for a in prange(n_boundary):
+        if kind[a] != WALL and kind[a] != DUMMY:
+            continue
+        sw = 0.0
+        for k in range(indptr[a], indptr[a + 1]):
+            if _flowing(kind[jj[k]]):
+                sw += wij[k]
+        if sw > 0.0:
+            found[a] = True
+            for c in range(field.shape[1]):
+                s = 0.0
+                for k in range(indptr[a], indptr[a + 1]):
+                    b = jj[k]
+                    if _flowing(kind[b]):
+                        s += field[b, c] * wij[k]
+                out[a, c] = s / sw
+    return out, found
+
+
 def shepard_fluid_velocity(indptr, jj, wij, kind, vel, wall_vel, mode, n_boundary):
     """Velocity the bed/wall particles present to the viscous term (eq. 19).
 
@@ -159,21 +185,8 @@ def shepard_fluid_velocity(indptr, jj, wij, kind, vel, wall_vel, mode, n_boundar
     out = vel.copy()
     if mode == 0:
         return out
-    for a in prange(n_boundary):
-        if kind[a] != WALL and kind[a] != DUMMY:
-            continue
-        sx = 0.0
-        sy = 0.0
-        sw = 0.0
-        for k in range(indptr[a], indptr[a + 1]):
-            b = jj[k]
-            if _flowing(kind[b]):
-                sx += vel[b, 0] * wij[k]
-                sy += vel[b, 1] * wij[k]
-                sw += wij[k]
-        if sw > 0.0:
-            out[a, 0] = 2.0 * wall_vel[a, 0] - sx / sw
-            out[a, 1] = 2.0 * wall_vel[a, 1] - sy / sw
+    avg, found = shepard_fluid_average(indptr, jj, wij, kind, vel, n_boundary)
+    out[found] = 2.0 * wall_vel[found] - avg[found]
     return out
 
 

@@ -53,7 +53,7 @@ class EddyViscosity(Laminar):
         G = op.velocity_gradient(*f.args, f.nb.fij, f.vol, f.L, vel)
         dum = (parts.kind == DUMMY) | (parts.kind == INFLOW_DUMMY)
         G[dum] = G[parts.partner[dum]]
-        bed.reflect_gradient(G)
+        bed.reflect_gradient(G, parts, f.nb)
         c_nu, c_k = self.coefficients(parts, dum)
         T, self.nu_t = eddy_stress(G, c_nu, c_k)
         return T

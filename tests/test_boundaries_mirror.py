@@ -176,10 +176,7 @@ def test_rough_friction_velocity_inverts_the_rough_law(ks):
 def test_wall_function_stress_acts_on_the_bed_length_against_the_flow(theta):
     """tau_w = rho u*^2 over the bed: the weights 2 n . grad(gamma) from the ghosts sum
     (times V) to the bed length; the force is tangential, against the flow."""
-    from sphflume.boundaries.wall_function import (
-        log_law_u_star,
-        wall_shear_acceleration,
-    )
+    from sphflume.boundaries.wall_function import log_law_u_star
     pos, poly, t = _fluid_over_line(theta, n=60, rows=8)
     tang = np.array([np.cos(theta), np.sin(theta)])
     n = pos.shape[0]
@@ -189,7 +186,7 @@ def test_wall_function_stress_acts_on_the_bed_length_against_the_flow(theta):
     bed.update_ghosts(P)
     nb = find_neighbours(P.pos, H)
     vol = np.full(P.n, DX * DX)
-    acc = wall_shear_acceleration(bed, P, nb, vol, 1e-6)
+    acc = bed.shear_acceleration(P, nb, vol, 1e-6)
     s = P.pos[:n] @ tang
     mid = np.abs(s) < 20 * DX  # away from the lattice's ends
     us = log_law_u_star(np.full(n, U), t, 1e-6)

@@ -123,8 +123,21 @@ def test_mixing_length_over_the_fixed_wall_warns():
     """The mixing length's first-row stress over a no-slip wall over-drags the flow
     (measured): a warning names the combination and the remedy; the shipped mirror case gets none."""
     c = C.load(ROOT / "cases" / "turbulent-d010.toml", ["turbulence.model=mixing-length"])
-    assert any("bed.treatment = 'mirror'" in w for w in C.warnings_for(c))
+    assert any("bed.wall_velocity = 'slip'" in w for w in C.warnings_for(c))
     assert not any("mixing-length" in w for w in C.warnings_for(C.load(ROOT / "cases" / "loglaw-d010.toml")))
+    slip = C.load(ROOT / "cases" / "loglaw-d010.toml", ["bed.treatment=dummy",
+                                                       "bed.wall_velocity=slip"])
+    assert not any("mixing-length" in w for w in C.warnings_for(slip))
+
+
+@pytest.mark.parametrize("sets, key", [
+    (["bed.wall_velocity=slip"], "bed.wall_velocity"),  # the mirror bed slips already
+    (["bed.treatment=dummy", "bed.wall_velocity=zero"], "bed.wall_function"),  # no-slip
+])
+def test_the_wall_function_needs_a_slipping_bed(sets, key):
+    with pytest.raises(C.CaseError) as e:
+        C.load(ROOT / "cases" / "loglaw-d010.toml", sets)
+    assert e.value.key == key and "slip" in str(e.value)
 
 
 @pytest.mark.parametrize("bed, says", [

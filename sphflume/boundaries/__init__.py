@@ -8,10 +8,20 @@ from .end_wall import EndWall
 from .inflow import Inflow, InletBuffer, MeltingPiston
 from .mirror import MirrorBed
 from .outflow import ExtrapolatedOutflow, FrozenOutflow, Outflow, RadiatingOutflow
+from .slip_wall import SlipWallBed
 
 BEDS = {"dummy": FixedWallBed, "mirror": MirrorBed}  # bed.treatment
 INFLOWS = {"piston": MeltingPiston, "buffer": InletBuffer}  # inflow.treatment
 OUTFLOWS = {"frozen": FrozenOutflow, "extrapolated": ExtrapolatedOutflow,  # outflow.velocity
             "radiating": RadiatingOutflow}
 
-__all__ = ["BEDS", "INFLOWS", "OUTFLOWS", "Bed", "EndWall", "Inflow", "Outflow"]
+
+
+def make_bed(case, geometry):
+    """The bed of bed.treatment; the fixed wall slips where bed.wall_velocity = 'slip'."""
+    if case.bed.treatment == "dummy" and case.bed.wall_velocity == "slip":
+        return SlipWallBed(case, geometry)
+    return BEDS[case.bed.treatment](case, geometry)
+
+
+__all__ = ["BEDS", "INFLOWS", "OUTFLOWS", "Bed", "EndWall", "Inflow", "Outflow", "make_bed"]

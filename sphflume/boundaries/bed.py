@@ -26,8 +26,13 @@ class Bed:
     def reflect_velocity(self, vel):
         """Ghost velocities from their sources' (after each velocity update)."""
 
-    def reflect_gradient(self, G):
-        """Ghost velocity gradients from their sources' (for the SPS strain rate)."""
+    def present_velocity(self, vb, parts, nb):
+        """The velocities the wall particles present to the viscous term, vb (N, 2), set
+        by bed.wall_velocity's rule: changed in place by a bed with a rule of its own."""
+
+    def reflect_gradient(self, G, parts, nb):
+        """Ghost (or slipping wall) velocity gradients from the fluid's, for the eddy
+        stress's strain rate."""
 
     def shear_acceleration(self, parts, nb, vol, nu):
         """Acceleration of the fluid by a modelled bed shear stress (N, 2): none here."""

@@ -5,7 +5,7 @@ import numpy as np
 from numba import njit, prange
 
 from .. import operators as op
-from ..particles import DUMMY, FLUID, INFLOW_DUMMY, INFLOW_WALL, INLET, OUTFLOW
+from ..particles import DUMMY, FLUID, INFLOW_DUMMY, INFLOW_WALL, INLET, MIRROR, OUTFLOW
 from ..pressure.assembly import EXCLUDED, MIRRORED
 from .bed import Bed
 from .wall_function import WALL_FUNCTIONS
@@ -119,7 +119,7 @@ class MirrorBed(Bed):
         un = (u * self.normal).sum(1)
         vel[self.idx] = u - 2.0 * un[:, None] * self.normal
 
-    def reflect_gradient(self, G):
+    def reflect_gradient(self, G, parts, nb):
         """Velocity gradients (du/dx, du/dy, dv/dx, dv/dy) of the ghosts from their
         sources': u_m(x) = R u(R x) gives R G R."""
         n = self.normal
@@ -129,6 +129,15 @@ class MirrorBed(Bed):
 
     def shear_acceleration(self, parts, nb, vol, nu):
         return self.wall_function(self, parts, nb, vol, nu)
+
+    def wall_layer(self, parts, vol):
+        """The wall function's layer: the fluid particles with a ghost, their bed normals,
+        their distances to the bed line (half the way to the ghost) and the ghosts'
+        volumes (boundaries.wall_function)."""
+        fl = parts.kind[self.src] == FLUID
+        src, ghost = self.src[fl], self.idx[fl]
+        y = 0.5 * np.hypot(*(parts.pos[src] - parts.pos[ghost]).T)
+        return src, self.normal[fl], y, np.where(parts.kind == MIRROR, vol, 0.0)
 
     def ppe_roles(self, parts, role, rho0, gx, gy):
         """Ghost rows are MIRRORED (folded onto their source), ghosts of dummies stay out

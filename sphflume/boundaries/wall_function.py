@@ -1,5 +1,6 @@
-"""The log-law wall function of the mirror bed: the bed shear stress tau_w = rho u*^2
-that a free-slip mirror does not exert, from the law of the wall of a smooth or rough
+"""The log-law wall function of a slipping bed (the mirror bed, or the fixed wall with
+bed.wall_velocity = 'slip'): the bed shear stress tau_w = rho u*^2 that a free-slip bed
+does not exert, from the law of the wall of a smooth or rough
 bed (bed.roughness, hydraulics.log_law_profile)."""
 
 import numpy as np
@@ -7,7 +8,6 @@ import numpy as np
 from .. import operators as op
 from ..constants import KAPPA, LOG_B
 from ..hydraulics import ROUGH_C
-from ..particles import FLUID, MIRROR
 
 
 def log_law_u_star(u, y, nu, ks=0.0, iters=30):
@@ -36,27 +36,24 @@ def log_law_u_star(u, y, nu, ks=0.0, iters=30):
     return np.where(log_branch, np.maximum(v, 0.0), us)
 
 
-def wall_shear_acceleration(mirror, parts, nb, vol, nu, ks=0.0):
+def wall_shear_acceleration(parts, nb, solid_vol, src, nrm, y, nu, ks=0.0):
     """Acceleration of the fluid by the bed shear stress of the log-law wall function:
-    a_a = -2 u*_a^2 t_a (n_a . grad gamma_a), t_a the direction of a's tangential
-    velocity, n_a the bed normal, gamma the fluid fraction of a's kernel (its gradient
-    from the ghosts, operators.kernel_gradient_sum). gamma rises from 1/2 on the bed to 1 at
-    2h, so 2 n . grad gamma integrates to one across the layer and sum_a m_a |a_a| =
-    rho u*^2 times the bed length: the stress tau_w = rho u*^2 acts on the wetted bed
-    (Mayrhofer et al. 2015 apply a wall function through the same boundary term)."""
+    a_a = -2 u*_a^2 t_a (n_a . grad gamma_a) at the near-bed fluid particles src, t_a
+    the direction of a's tangential velocity, n_a the bed normal, y_a the distance to the
+    bed line, gamma the fluid fraction of a's kernel (its gradient from the solid's
+    volumes solid_vol: a mirror bed's ghosts, or a slip wall's rows; operators.
+    kernel_gradient_sum). gamma rises from 1/2 on the bed to 1 at 2h, so 2 n . grad gamma
+    integrates to one across the layer and sum_a m_a |a_a| = rho u*^2 times the bed
+    length: the stress tau_w = rho u*^2 acts on the wetted bed (Mayrhofer et al. 2015
+    apply a wall function through the same boundary term)."""
     acc = np.zeros((parts.n, 2))
-    src = mirror.src
-    fl = parts.kind[src] == FLUID
-    src, nrm, ghost = src[fl], mirror.normal[fl], mirror.idx[fl]
     if src.size == 0:
         return acc
-    g = op.kernel_gradient_sum(nb.indptr, nb.j, nb.rx, nb.ry, nb.fij,
-                               np.where(parts.kind == MIRROR, vol, 0.0))
-    weight = 2.0 * np.maximum(-(g[src] * nrm).sum(1), 0.0)  # n.grad gamma = -n.ghost gradient
+    g = op.kernel_gradient_sum(nb.indptr, nb.j, nb.rx, nb.ry, nb.fij, solid_vol)
+    weight = 2.0 * np.maximum(-(g[src] * nrm).sum(1), 0.0)  # n.grad gamma = -n.solid gradient
     u = parts.vel[src]
     ut = u - (u * nrm).sum(1)[:, None] * nrm
     speed = np.hypot(ut[:, 0], ut[:, 1])
-    y = 0.5 * np.hypot(*(parts.pos[src] - parts.pos[ghost]).T)
     us = log_law_u_star(speed, y, nu, ks)
     t = ut / np.maximum(speed, 1e-12)[:, None]
     acc[src] = -(us * us * weight)[:, None] * t
@@ -70,7 +67,7 @@ class FreeSlip:
     def __init__(self, case):
         pass
 
-    def __call__(self, mirror, parts, nb, vol, nu):
+    def __call__(self, bed, parts, nb, vol, nu):
         return np.zeros((parts.n, 2))
 
 
@@ -81,8 +78,10 @@ class LogLawWall(FreeSlip):
     def __init__(self, case):
         self.roughness = case.bed.roughness
 
-    def __call__(self, mirror, parts, nb, vol, nu):
-        return wall_shear_acceleration(mirror, parts, nb, vol, nu, self.roughness)
+    def __call__(self, bed, parts, nb, vol, nu):
+        """The stress on the near-bed layer the bed reports (bed.wall_layer)."""
+        src, nrm, y, solid_vol = bed.wall_layer(parts, vol)
+        return wall_shear_acceleration(parts, nb, solid_vol, src, nrm, y, nu, self.roughness)
 
 
 WALL_FUNCTIONS = {"none": FreeSlip, "log-law": LogLawWall}  # bed.wall_function

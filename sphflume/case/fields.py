@@ -209,19 +209,23 @@ class BedSection:
                        "within 2h of the bed are reflected across it, Cummins & Rudman 1999, the "
                        "paper's Appendix I: tangential velocity kept, free slip)")
     wall_function: Literal["none", "log-law"] = F(
-        "none", "bed shear stress over a 'mirror' bed: 'none' (free slip, the "
+        "none", "bed shear stress over a slipping bed (a 'mirror' bed, or 'dummy' with "
+                           "bed.wall_velocity = 'slip'): 'none' (free slip, the "
                            "paper's Appendix I: no friction) or 'log-law' (tau_w = rho u*^2 with u* "
                            "from the law of the wall (smooth, or of bed.roughness) at each near-bed "
                            "particle's distance and "
-                           "speed, applied through the ghosts' kernel gradient)")
+                           "speed, applied through the bed's kernel gradient)")
     roughness: float = F(0.0, "equivalent sand roughness k_s of the bed in the log-law wall "
                          "function, the developed inflow and the references: u/u* = "
                          "ln(30 y/k_s)/kappa fully rough, blended to the smooth law "
                          "by k_s+ = k_s u*/nu (docs/method.md); 0 = smooth", "m", lo=0.0, hi=1.0)
-    wall_velocity: Literal["zero", "extrapolated"] = F(
+    wall_velocity: Literal["zero", "extrapolated", "slip"] = F(
         "extrapolated", "velocity the wall particles present to the viscous "
                            "term: 'zero' (the paper) or 'extrapolated' (Adami et al. 2012: no-slip "
-                           "on the bed line)")
+                           "on the bed line), or 'slip' (the fluid's beside the wall reflected "
+                           "across it, as a mirror ghost: the bed's stress is then "
+                           "bed.wall_function's; a 'dummy' bed with vertical faces and corners "
+                           "can carry the log law)")
 
 
 @dataclass(frozen=True)

@@ -356,13 +356,18 @@ def _combinations(c):
         raise CaseError("flow.inflow_profile", flow.inflow_profile,
                         "'developed' needs inflow.treatment = 'buffer' (a wall piston moves as "
                         "one block)")
-    if c.bed.wall_function != "none" and c.bed.treatment != "mirror":
+    slips = c.bed.treatment == "mirror" or c.bed.wall_velocity == "slip"
+    if c.bed.wall_function != "none" and not slips:
         raise CaseError("bed.wall_function", c.bed.wall_function,
-                        f"needs bed.treatment = 'mirror' (a free-slip mirror bed), not "
-                        f"{c.bed.treatment!r}: the no-slip beds have their own friction")
+                        f"needs a slipping bed, bed.treatment = 'mirror' or bed.wall_velocity "
+                        f"= 'slip' (not {c.bed.wall_velocity!r}): a no-slip wall has its own "
+                        "friction")
+    if c.bed.wall_velocity == "slip" and c.bed.treatment != "dummy":
+        raise CaseError("bed.wall_velocity", "slip", "needs bed.treatment = 'dummy' (the "
+                        "mirror bed slips by its reflection; its tank walls stay no-slip)")
     if c.bed.roughness > 0 and c.bed.wall_function != "log-law":
         raise CaseError("bed.roughness", c.bed.roughness, "needs bed.wall_function = 'log-law' "
-                        "(on a mirror bed): the particle beds have no roughness of their own")
+                        "(on a slipping bed): the particle beds have no roughness of their own")
     if isinstance(num.dt, float) and num.dt < num.dt_min:
         raise CaseError("numerics.dt", num.dt, f"must be >= numerics.dt_min = {num.dt_min:g} s")
     _standing_wave(c)
@@ -566,14 +571,16 @@ def warnings_for(c):
             out.append(f"output.probes: {pt} stands above the water (y is an elevation in the "
                        f"flume frame; the surface starts at y = {surface:g} m): it reads NaN "
                        "until the water reaches it")
-    if c.turbulence.model == "mixing-length" and c.bed.treatment == "dummy":
+    if (c.turbulence.model == "mixing-length" and c.bed.treatment == "dummy"
+            and c.bed.wall_velocity != "slip"):
         # the first row's l^2 |S|, its |S| taken against the no-slip wall's zero velocity,
         # becomes the bed stress (measured on turbulent-d010: the flow carried 200% of
         # g S0 (d - y) and the flume filled up); the mirror's wall function sets u*^2
         out.append("turbulence.model = 'mixing-length' over bed.treatment = 'dummy': the "
                    "closure's stress at the first row acts on the no-slip wall and drags "
                    "the flow (measured: 2x the uniform flow's shear stress, the depth "
-                   "rising); use bed.treatment = 'mirror' with bed.wall_function = 'log-law'")
+                   "rising); use bed.wall_function = 'log-law' on a slipping bed ('mirror', "
+                   "or 'dummy' with bed.wall_velocity = 'slip')")
     return out
 
 
