@@ -66,7 +66,7 @@ class Momentum:
         bed.present_velocity(vb, parts, nb)
         # a laminar model's stress is None: the operator is then compiled without the
         # stress divergence (eq. 17), not run over zeros
-        T = self.turbulence.stress(parts, f, vb, bed)
+        T = self.turbulence.stress(parts, f, vb, bed, dt)
         acc = op.predictor_acceleration(*f.args, nb.r, nb.fij, self.m, f.rho, vb, kind,
                                         self.nu, self.h, self.gx, self.gy, T)
         self.split.support(acc, f, self.m, self.rho0, self.h)

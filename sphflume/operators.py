@@ -191,6 +191,27 @@ def shepard_fluid_velocity(indptr, jj, wij, kind, vel, wall_vel, mode, n_boundar
 
 
 @njit(cache=True, parallel=True)
+def scalar_diffusion(indptr, jj, r, fij, vol, coeff, phi, kind, h):
+    """div(K grad phi) of a scalar in Morris et al.'s (1997) form of eq. (19),
+    sum_b V_b (K_a + K_b) (phi_a - phi_b) r_ab^2 F_ab / (r_ab^2 + eta^2), for FLUID and
+    OUTFLOW particles (zero for all others). Neighbours of zero volume (dry walls) add
+    nothing; the boundary's phi is whatever the caller gave it."""
+    n = indptr.shape[0] - 1
+    out = np.zeros(n)
+    eta2 = ETA2 * h * h
+    for a in prange(n):
+        if kind[a] != FLUID and kind[a] != OUTFLOW:
+            continue
+        s = 0.0
+        for k in range(indptr[a], indptr[a + 1]):
+            b = jj[k]
+            rr = r[k] * r[k]
+            s += vol[b] * (coeff[a] + coeff[b]) * (phi[a] - phi[b]) * rr * fij[k] / (rr + eta2)
+        out[a] = s
+    return out
+
+
+@njit(cache=True, parallel=True)
 def predictor_acceleration(indptr, jj, rx, ry, r, fij, m, rho, vel_b, kind, nu, h, gx, gy,
                            T=None):
     """g + nu0 lap(u), the laminar viscous term eq. (19) (Morris et al. 1997), plus, if

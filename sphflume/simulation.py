@@ -14,7 +14,7 @@ from .particles import FLUID, MIRROR, OUTFLOW, PARKED
 from .pressure import Projection, make_solver
 from .reductions import max_speed_change, non_finite
 from .step_fields import step_fields
-from .turbulence import MODELS
+from .closures import MODELS
 
 
 class SimulationError(RuntimeError):
@@ -129,9 +129,7 @@ class Simulation:
         inv[order] = np.arange(nb0, P.n)
         moved = P.partner >= nb0
         P.partner[moved] = inv[P.partner[moved]]
-        nu_t = self.turbulence.nu_t
-        if nu_t.size == P.n:
-            nu_t[nb0:] = nu_t[order]
+        self.turbulence.reorder(order, nb0)
         self.ppe.invalidate()
 
     # health ------------------------------------------------------------

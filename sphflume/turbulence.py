@@ -22,12 +22,21 @@ from .water_level import WaterLevel
 class Laminar:
     """turbulence.model = 'none': the molecular viscosity nu0 alone."""
 
+    SLOTS = ("nu_t",)  # the arrays kept per particle slot
+
     def __init__(self, case, geometry):
         self.nu_t = np.zeros(0)  # eddy viscosity of the last step, per particle
 
-    def stress(self, parts, f, vel, bed):
+    def stress(self, parts, f, vel, bed, dt):
         """tau/rho per particle as (xx, xy, yy) rows, or None; f the step's fields."""
         return None
+
+    def reorder(self, order, start):
+        """The particle slots from start on were sorted by order (Simulation.reorder)."""
+        for name in self.SLOTS:
+            a = getattr(self, name)
+            if a.shape[0] == start + order.size:
+                a[start:] = a[order]
 
     def eddy_viscosity(self, n):
         """nu_T of the last step on n slots (0 where the last step had none)."""
@@ -49,14 +58,21 @@ class EddyViscosity(Laminar):
     gradient, ghosts their source's reflected (bed.reflect_gradient). Subclasses give
     nu_T = c_nu |S| and k = c_k |S|^2 per particle."""
 
-    def stress(self, parts, f, vel, bed):
-        G = op.velocity_gradient(*f.args, f.nb.fij, f.vol, f.L, vel)
-        dum = (parts.kind == DUMMY) | (parts.kind == INFLOW_DUMMY)
-        G[dum] = G[parts.partner[dum]]
-        bed.reflect_gradient(G, parts, f.nb)
+    def stress(self, parts, f, vel, bed, dt):
+        G, dum = velocity_gradient(parts, f, vel, bed)
         c_nu, c_k = self.coefficients(parts, dum)
         T, self.nu_t = eddy_stress(G, c_nu, c_k)
         return T
+
+
+def velocity_gradient(parts, f, vel, bed):
+    """(G, dummies): the corrected velocity gradient of the velocities the particles
+    present, dummies given their wall partner's and ghosts their source's reflected."""
+    G = op.velocity_gradient(*f.args, f.nb.fij, f.vol, f.L, vel)
+    dum = (parts.kind == DUMMY) | (parts.kind == INFLOW_DUMMY)
+    G[dum] = G[parts.partner[dum]]
+    bed.reflect_gradient(G, parts, f.nb)
+    return G, dum
 
 
 class SPS(EddyViscosity):
@@ -101,9 +117,6 @@ class MixingLength(EddyViscosity):
         lm[copies] = lm[parts.partner[copies]]
         l2 = np.asarray(lm, float) ** 2
         return l2, l2 / np.sqrt(C_MU)
-
-
-MODELS = {"none": Laminar, "sps": SPS, "mixing-length": MixingLength}  # turbulence.model
 
 
 def mixing_length(y, depth, u_star, nu, kappa=KAPPA, a_plus=VAN_DRIEST_A, ks=0.0,

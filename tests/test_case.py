@@ -140,6 +140,13 @@ def test_the_wall_function_needs_a_slipping_bed(sets, key):
     assert e.value.key == key and "slip" in str(e.value)
 
 
+def test_k_epsilon_needs_the_wall_function():
+    with pytest.raises(C.CaseError) as e:
+        C.load(ROOT / "cases" / "turbulent-d010.toml", ["turbulence.model=k-epsilon"])
+    assert e.value.key == "turbulence.model" and "log-law" in str(e.value)
+    C.load(ROOT / "cases" / "loglaw-d010.toml", ["turbulence.model=k-epsilon"])
+
+
 @pytest.mark.parametrize("bed, says", [
     ([[0.1, 0.0], [3.53, 0.0]], "must start at the inflow"),
     ([[0.0, 0.0], [1.0, -0.05], [3.53, 0.0]], "must be flat at the inflow"),

@@ -22,7 +22,7 @@ from sphflume.pressure import DIRICHLET, SOURCES, UNKNOWN, assemble
 from sphflume.pressure.solver import AMG_METHODS, SOLVERS, make_solver
 from sphflume.simulation import Simulation
 from sphflume.step_fields import step_fields
-from sphflume.turbulence import MODELS
+from sphflume.closures import MODELS
 
 REGISTRIES = [("flume.type", FLUMES), ("bed.treatment", boundaries.BEDS),
               ("inflow.treatment", boundaries.INFLOWS), ("outflow.velocity", boundaries.OUTFLOWS),
@@ -97,14 +97,17 @@ def test_every_outflow_drains_what_is_fed(velocity, channel_case):
 @pytest.mark.parametrize("model", sorted(MODELS))
 def test_every_turbulence_model_gives_its_eddy_viscosity(model, channel_case):
     """A linear shear u = gamma y: none gives no stress; sps nu_T = (Cs dx)^2 gamma
-    (eq. 4); the mixing length nu_T = l^2 gamma (zero at the bed, the largest inside)."""
+    (eq. 4); the mixing length nu_T = l^2 gamma (zero at the bed, the largest inside);
+    k-epsilon its C_mu k^2/eps, positive."""
+    # k-epsilon takes the wall function's u* in the first row: a slipping bed
+    bed = {"treatment": "mirror", "wall_function": "log-law"} if model == "k-epsilon" else {}
     c = channel_case(turbulence={"model": model}, fluid={"nu": 1e-6},
-                     flow={"feed_velocity": 0.2})
+                     flow={"feed_velocity": 0.2}, bed=bed)
     sim = Simulation(c)
     P, gamma = sim.parts, 2.0
     P.vel[:, 0] = np.where(P.kind == FLUID, gamma * P.pos[:, 1], 0.0)
     f = _fields(sim)
-    T = sim.turbulence.stress(P, f, P.vel, sim.bed)
+    T = sim.turbulence.stress(P, f, P.vel, sim.bed, 1e-3)
     inner = (P.kind == FLUID) & (P.pos[:, 1] > 3 * sim.h) & (P.pos[:, 1] < 0.1 - 3 * sim.h) \
         & (P.pos[:, 0] > 0.3) & (P.pos[:, 0] < 0.7)
     if model == "none":

@@ -51,13 +51,18 @@ def wall_shear_acceleration(parts, nb, solid_vol, src, nrm, y, nu, ks=0.0):
         return acc
     g = op.kernel_gradient_sum(nb.indptr, nb.j, nb.rx, nb.ry, nb.fij, solid_vol)
     weight = 2.0 * np.maximum(-(g[src] * nrm).sum(1), 0.0)  # n.grad gamma = -n.solid gradient
-    u = parts.vel[src]
-    ut = u - (u * nrm).sum(1)[:, None] * nrm
-    speed = np.hypot(ut[:, 0], ut[:, 1])
-    us = log_law_u_star(speed, y, nu, ks)
-    t = ut / np.maximum(speed, 1e-12)[:, None]
+    us, t = wall_friction_velocity(parts.vel[src], nrm, y, nu, ks)
     acc[src] = -(us * us * weight)[:, None] * t
     return acc
+
+
+def wall_friction_velocity(u, nrm, y, nu, ks=0.0):
+    """(u*, t): the law of the wall's friction velocity (log_law_u_star) of the
+    velocities u at distances y from the bed of normals nrm, and the unit direction t
+    of their tangential part."""
+    ut = u - (u * nrm).sum(1)[:, None] * nrm
+    speed = np.hypot(ut[:, 0], ut[:, 1])
+    return log_law_u_star(speed, y, nu, ks), ut / np.maximum(speed, 1e-12)[:, None]
 
 
 class FreeSlip:

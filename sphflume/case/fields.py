@@ -230,12 +230,16 @@ class BedSection:
 
 @dataclass(frozen=True)
 class TurbulenceSection:
-    model: Literal["none", "sps", "mixing-length"] = F(
+    model: Literal["none", "sps", "mixing-length", "k-epsilon"] = F(
         "none", "'none' (laminar: nu0 only), 'sps' (sub-particle-scale stress, Gotoh "
-                   "et al. 2001, eqs. 3, 4, 17) or 'mixing-length' (the same stress with nu_T = "
+                   "et al. 2001, eqs. 3, 4, 17), 'mixing-length' (the same stress with nu_T = "
                    "l^2 |S|, l = kappa y (s/D)^(1/2), y the distance to the bed, s the depth under "
                    "the surface, D the local depth, with van Driest damping (shifted by bed.roughness): an eddy "
-                   "viscosity that carries a uniform flow's shear stress; cs and ci unused)")
+                   "viscosity that carries a uniform flow's shear stress) or 'k-epsilon' (the "
+                   "standard k-epsilon model, Launder & Spalding 1974, nu_T = C_mu k^2/eps "
+                   "with Durbin's bound, k and eps carried by the particles; needs the log-law "
+                   "wall function on a slipping bed; fit for separated flow); cs and ci are "
+                   "the SPS's")
     cs: float = F(0.1, "Smagorinsky constant Cs of eq. (4), nu_T = (Cs dx)^2 |S|", "-", lo=0.0,
                   hi=1.0)
     ci: float = F(0.0066, "Yoshizawa constant C_I of the SPS kinetic energy k = C_I dx^2 |S|^2 "

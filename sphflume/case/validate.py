@@ -365,6 +365,11 @@ def _combinations(c):
     if c.bed.wall_velocity == "slip" and c.bed.treatment != "dummy":
         raise CaseError("bed.wall_velocity", "slip", "needs bed.treatment = 'dummy' (the "
                         "mirror bed slips by its reflection; its tank walls stay no-slip)")
+    if c.turbulence.model == "k-epsilon" and c.bed.wall_function != "log-law":
+        raise CaseError("turbulence.model", "k-epsilon", "needs bed.wall_function = 'log-law' "
+                        "on a slipping bed (bed.treatment = 'mirror', or 'dummy' with "
+                        "bed.wall_velocity = 'slip'): k and eps take the wall function's u* "
+                        "in the first row")
     if c.bed.roughness > 0 and c.bed.wall_function != "log-law":
         raise CaseError("bed.roughness", c.bed.roughness, "needs bed.wall_function = 'log-law' "
                         "(on a slipping bed): the particle beds have no roughness of their own")
