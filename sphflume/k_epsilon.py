@@ -25,7 +25,7 @@ the uniform open-channel flow's profiles of Nezu & Nakagawa (1993, eqs. 5.7 and 
 k/u*^2 = 4.78 exp(-2 y/D), eps D/u*^3 = 9.8 (y/D)^(-1/2) exp(-3 y/D).
 
 The isotropic part -(2/3) k of the stress is left to the pressure (the solved P is
-P + (2/3) rho k): at the free surface this drops (2/3) rho k, below 1e-3 of rho g dx in
+P + (2/3) rho k): at the free surface this drops (2/3) rho k, below 1% of rho g dx in
 the flumes here."""
 
 import numpy as np
