@@ -90,6 +90,13 @@ def mixing_length(sim):
     assert sim.turbulence.nu_t.max() > 100 * sim.case.fluid.nu
 
 
+def k_epsilon(sim):
+    """k-epsilon's nu_T = C_mu k^2/eps, started from Nezu & Nakagawa's profiles, is the
+    uniform flow's (kappa u* D/4 = 1,620 nu0 over the trench's approach): 2,063 nu0 at its
+    largest after 0.3 s (the SPS on the same bed: 79 nu0)."""
+    assert sim.turbulence.nu_t.max() > 500 * sim.case.fluid.nu
+
+
 def wall_function(sim):
     """The log-law wall function exerts the smooth-wall stress on the mirror bed: the
     shear force over 0.2-0.8 m is 0.95, 0.97, 0.98 rho u*^2 per metre of bed at d = 0.1,
@@ -107,7 +114,7 @@ def wall_function(sim):
 def rough_inflow(sim):
     """The rough bed's law of the wall feeds the first row (y = dx/2 = 0.014 m) at
     ln(30 y/k_s)/kappa over its depth mean, 0.62 of U_feed (the smooth law: 0.83); the
-    first row holds 0.61 over 0.3-0.9 m after 0.3 s (0.83 with bed.roughness = 0)."""
+    first row holds 0.65 over 0.3-0.9 m after 0.3 s (0.84 with bed.roughness = 0)."""
     assert first_row_over_feed(sim) < 0.72
 
 
@@ -170,7 +177,7 @@ CHECKS = {
     "turbulent-d010": [sps], "turbulent-d020": [sps], "turbulent-d040": [sps],
     "mirror-d010": [sps, wall_function], "mirror-d020": [sps, wall_function],
     "mirror-d040": [sps, wall_function], "loglaw-d010": [mixing_length, wall_function],
-    "trench": [mixing_length, rough_inflow], "trench-1in3": [rough_inflow],
+    "trench": [k_epsilon, rough_inflow], "trench-1in3": [rough_inflow],
     "trench-1in10": [rough_inflow], "trench-paper": [sps], "dam-break": [dam_break],
     "flood-wave": [flood_wave], "dam-break-pressure": [wall_sensor], "weir": [weir_crest],
     "hydraulic-jump": [jump_tailwater],
@@ -197,6 +204,7 @@ def test_shipped_case_short(name):
     ("mirror-d010", "bed.wall_function=none", wall_function),
     ("loglaw-d010", "turbulence.model=sps", mixing_length),
     ("trench", "bed.roughness=0", rough_inflow),
+    ("trench", "turbulence.model=sps", k_epsilon),
     ("hydraulic-jump", "outflow.level=0.04", jump_tailwater),
 ])
 def test_the_checks_fail_with_the_option_off(name, off, check):
