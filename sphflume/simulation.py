@@ -6,7 +6,7 @@ import numpy as np
 
 from .advection import Advection
 from .free_surface import FreeSurface
-from .geometry import build
+from .geometry import build, distance_to_polyline
 from .hydraulic_jump import HydraulicJump, belanger_ratio
 from .hydrostatic import SPLITS
 from .momentum import Momentum
@@ -153,8 +153,14 @@ class Simulation:
             self.escaped(out, leak)
 
     def below_bed(self, P):
-        """Below the bed's wall row centre line (the bed line - dx/2)."""
-        return P.pos[:, 1] < self.geometry.bed_height(P.pos[:, 0]) - 0.5 * self.dx
+        """Below the bed's wall row centre line, dx/2 from the bed line along its normal
+        (on a slope theta the vertical offset is dx/(2 cos theta): a particle resting on
+        a 1:3 slope's wall row is not through it); fluid and outflow particles only."""
+        flow = (P.kind == FLUID) | (P.kind == OUTFLOW)
+        under = np.flatnonzero(flow & (P.pos[:, 1] < self.geometry.bed_height(P.pos[:, 0])))
+        out = np.zeros(P.n, bool)
+        out[under] = distance_to_polyline(P.pos[under], self.geometry.poly) > 0.5 * self.dx
+        return out
 
     def stop_at_escape(self, out, leak):
         """numerics.leak = 'stop': a fatal health condition."""
