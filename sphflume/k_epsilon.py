@@ -136,18 +136,26 @@ class KEpsilon(Laminar):
     def adopt(self, parts):
         """Slots added since the last step, or holding another particle than the one
         their k and eps belong to, take the inflow profile at their height."""
-        n = parts.n
-        if self.k.size < n:
-            grow = n - self.k.size
-            self.k = np.concatenate([self.k, np.full(grow, K_MIN)])
-            self.eps = np.concatenate([self.eps, np.full(grow, EPS_MIN)])
-            self.nu_t = np.concatenate([self.nu_t, np.zeros(n - self.nu_t.size)])
-            self.pid = np.concatenate([self.pid, np.full(grow, -2, np.int64)])
+        self.grow(parts.n)
         kind = parts.kind
         new = (parts.pid != self.pid) & ((kind == FLUID) | (kind == OUTFLOW))
         if new.any():
             self.k[new], self.eps[new] = self.inflow_values(parts.pos[new])
         self.pid[:] = parts.pid
+
+    def grow(self, n):
+        """Slots up to n (the particle arrays grew), belonging to no particle yet."""
+        if self.k.size < n:
+            extra = n - self.k.size
+            self.k = np.concatenate([self.k, np.full(extra, K_MIN)])
+            self.eps = np.concatenate([self.eps, np.full(extra, EPS_MIN)])
+            self.pid = np.concatenate([self.pid, np.full(extra, -2, np.int64)])
+        if self.nu_t.size < n:
+            self.nu_t = np.concatenate([self.nu_t, np.zeros(n - self.nu_t.size)])
+
+    def reorder(self, order, start):
+        self.grow(start + order.size)  # the arrays may have grown since the last step
+        super().reorder(order, start)
 
     def inflow_values(self, pos):
         """Nezu & Nakagawa's k and eps at heights above the local bed, over the initial

@@ -8,7 +8,7 @@ from sphflume import k_epsilon as ke
 from sphflume import operators as op
 from sphflume.constants import C_MU, KAPPA
 from sphflume.io import checkpoint
-from sphflume.particles import FLUID
+from sphflume.particles import FLUID, PARKED
 from sphflume.simulation import Simulation
 from sphflume.step_fields import step_fields
 
@@ -126,3 +126,22 @@ def test_a_k_epsilon_channel_resumes_bit_for_bit(ke_channel, tmp_path):
     np.testing.assert_array_equal(again.parts.pos, sim.parts.pos)
     np.testing.assert_array_equal(again.turbulence.k, sim.turbulence.k)
     assert np.isfinite(sim.turbulence.k).all() and (sim.turbulence.nu_t >= 0).all()
+
+
+def test_k_and_eps_follow_their_particles_when_the_slots_are_sorted(ke_channel):
+    """Simulation.reorder moves k and eps with the particles, also when the particle
+    arrays grew since the last step (the slots' values are not restarted)."""
+    sim = ke_channel
+    sim.step()
+    model, P = sim.turbulence, sim.parts
+    fluid = P.kind == FLUID
+    before = dict(zip(P.pid[fluid], model.k[fluid]))
+    n0, extra = P.n, int((P.kind == PARKED).sum()) + 1
+    far = np.column_stack([np.linspace(0.1, 0.9, extra), np.full(extra, -50.0)])
+    P.append(far, np.zeros((extra, 2)), FLUID)  # more than the parked slots: grows
+    assert P.n > n0
+    P.remove((P.kind == FLUID) & (P.pos[:, 1] < -10.0))
+    sim.reorder()
+    model.adopt(P)
+    moved = P.kind == FLUID
+    np.testing.assert_array_equal(model.k[moved], [before[i] for i in P.pid[moved]])
