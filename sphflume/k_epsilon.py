@@ -114,6 +114,8 @@ class KEpsilon(Laminar):
         self.pid = np.zeros(0, np.int64)  # the particle each slot's k and eps belong to
 
     def stress(self, parts, f, vel, bed, dt):
+        """Advance k and eps over dt (the wall's production and eps in the first row),
+        then tau/rho = 2 nu_T S from the new nu_T."""
         G, _ = velocity_gradient(parts, f, vel, bed)
         self.adopt(parts)
         self.boundary_values(parts, f)
