@@ -193,6 +193,13 @@ class KEpsilon(Laminar):
         us, _ = wall_friction_velocity(parts.vel[src], nrm, y, self.nu, self.ks)
         return src, y, us
 
+    def point_fields(self, n):
+        """nu_T, k (m^2/s^2) and eps (m^2/s^3) on n slots (0 where none yet)."""
+        self.grow(n)
+        return dict(eddy_viscosity=self.eddy_viscosity(n),
+                    turbulent_kinetic_energy=self.k[:n].copy(),
+                    dissipation_rate=self.eps[:n].copy())
+
     def state(self):
         return dict(nu_t=self.nu_t, k=self.k, eps=self.eps, pid=self.pid)
 

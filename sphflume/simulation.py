@@ -250,7 +250,7 @@ class Simulation:
         """Per-particle fields beyond the state, for the snapshots (N,)."""
         if not self.case.turbulent:
             return {}
-        return {"eddy_viscosity": self.turbulence.eddy_viscosity(self.parts.n)}
+        return self.turbulence.point_fields(self.parts.n)
 
     def accounting(self):
         created, deleted = self.inflow.created, self.outflow.deleted

@@ -45,6 +45,10 @@ class Laminar:
         nu[:k] = self.nu_t[:k]
         return nu
 
+    def point_fields(self, n):
+        """The closure's per-particle fields on n slots, for the snapshots."""
+        return {"eddy_viscosity": self.eddy_viscosity(n)}
+
     def state(self):
         return dict(nu_t=self.nu_t)
 

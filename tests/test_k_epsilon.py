@@ -145,3 +145,14 @@ def test_k_and_eps_follow_their_particles_when_the_slots_are_sorted(ke_channel):
     model.adopt(P)
     moved = P.kind == FLUID
     np.testing.assert_array_equal(model.k[moved], [before[i] for i in P.pid[moved]])
+
+
+def test_the_snapshots_carry_k_and_eps(ke_channel):
+    sim = ke_channel
+    sim.step()
+    fields = sim.point_fields()
+    assert set(fields) == {"eddy_viscosity", "turbulent_kinetic_energy", "dissipation_rate"}
+    fluid = sim.parts.kind == FLUID
+    np.testing.assert_array_equal(fields["turbulent_kinetic_energy"][fluid],
+                                  sim.turbulence.k[fluid])
+    assert all(v.shape == (sim.parts.n,) for v in fields.values())
