@@ -36,7 +36,7 @@ from .boundaries.wall_function import wall_friction_velocity
 from .constants import C_MU, KAPPA
 from .geometry import bed_height
 from .particles import DUMMY, FLUID, INFLOW_DUMMY, INFLOW_WALL, INLET, MIRROR, OUTFLOW
-from .turbulence import Laminar, velocity_gradient
+from .turbulence import Laminar, strain_rate, velocity_gradient
 
 C1, C2 = 1.44, 1.92  # Launder & Sharma (1974)
 SIGMA_K, SIGMA_EPS = 1.0, 1.3
@@ -64,10 +64,7 @@ def eddy_viscosity(k, eps, G):
     s2 = np.empty(n)
     bound = DURBIN_ALPHA / (np.sqrt(6.0) * C_MU)
     for a in prange(n):
-        sxx = G[a, 0]
-        syy = G[a, 3]
-        sxy = 0.5 * (G[a, 1] + G[a, 2])
-        s2[a] = 2.0 * (sxx * sxx + syy * syy + 2.0 * sxy * sxy)
+        s2[a] = strain_rate(G, a)[3]
         t = k[a] / eps[a]
         s = np.sqrt(0.5 * s2[a])
         if s * t > bound:
@@ -82,9 +79,10 @@ def boussinesq_stress(G, nut):
     n = G.shape[0]
     T = np.empty((n, 3))
     for a in prange(n):
-        T[a, 0] = 2.0 * nut[a] * G[a, 0]
-        T[a, 1] = nut[a] * (G[a, 1] + G[a, 2])
-        T[a, 2] = 2.0 * nut[a] * G[a, 3]
+        sxx, sxy, syy, _ = strain_rate(G, a)
+        T[a, 0] = 2.0 * nut[a] * sxx
+        T[a, 1] = 2.0 * nut[a] * sxy
+        T[a, 2] = 2.0 * nut[a] * syy
     return T
 
 

@@ -148,6 +148,16 @@ def mixing_length(y, depth, u_star, nu, kappa=KAPPA, a_plus=VAN_DRIEST_A, ks=0.0
     return kappa * np.clip(y, 0.0, depth) * np.sqrt(under) * damp
 
 
+@njit(cache=True, inline="always")
+def strain_rate(G, a):
+    """(S_xx, S_xy, S_yy, |S|^2 = 2 S_ij S_ij) of particle a from its velocity gradient
+    G[a] = (du/dx, du/dy, dv/dx, dv/dy)."""
+    sxx = G[a, 0]
+    syy = G[a, 3]
+    sxy = 0.5 * (G[a, 1] + G[a, 2])
+    return sxx, sxy, syy, 2.0 * (sxx * sxx + syy * syy + 2.0 * sxy * sxy)
+
+
 @njit(cache=True, parallel=True)
 def eddy_stress(G, c_nu, c_k):
     """tau/rho = 2 nu_T S - (2/3) k I (eq. 3) with nu_T = c_nu |S| and k = c_k |S|^2,
@@ -156,10 +166,7 @@ def eddy_stress(G, c_nu, c_k):
     T = np.empty((n, 3))
     nut = np.empty(n)
     for a in prange(n):
-        sxx = G[a, 0]
-        syy = G[a, 3]
-        sxy = 0.5 * (G[a, 1] + G[a, 2])
-        s2 = 2.0 * (sxx * sxx + syy * syy + 2.0 * sxy * sxy)
+        sxx, sxy, syy, s2 = strain_rate(G, a)
         nu = c_nu[a] * np.sqrt(s2)
         k = c_k[a] * s2
         T[a, 0] = 2.0 * nu * sxx - 2.0 / 3.0 * k
